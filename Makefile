@@ -1,0 +1,39 @@
+# Two commands set everything up on a fresh machine:
+#   make derive   -- create .venv, install the package, run the pipeline (derive -> coefficients -> kernel C)
+#   make test     -- run the test suite (installs what it needs first)
+PYTHON  ?= python3
+VENV    := .venv
+PY      := $(VENV)/bin/python
+STAMP   := $(VENV)/.installed-test
+BSTAMP  := $(VENV)/.installed-bench
+DIGITS  ?= 50
+
+.PHONY: derive test bench figures clean-cache env
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $@
+
+$(BSTAMP): $(STAMP)
+	$(PY) -m pip install --quiet -e '.[test,bench]'
+	touch $@
+
+env: $(STAMP)
+
+derive: $(STAMP)
+	$(PY) -m derivation all --digits $(DIGITS)
+	$(PY) -m codegen emit
+
+test: $(STAMP)
+	$(PY) -m pytest -q
+
+bench: $(BSTAMP)
+	$(PY) -m bench
+
+figures: $(STAMP)
+	$(PY) -m dynamics figures --out figures
+
+clean-cache:
+	rm -rf generated/cache generated/lib
