@@ -1,0 +1,63 @@
+"""Benchmark of the linear-theory and deflection stage: writes bench/results/deflection.md.
+
+Times threshold() cold per precision, eigenfunction/adjoint construction, and the accuracy and
+speed of the double-precision ell(s; F) against 100-digit closed-form values.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+from mpmath import mp
+
+from derivation import deflection as D
+from derivation import linear as L
+from derivation.artifacts import atomic_write_text
+
+OUT = Path(__file__).resolve().parent / "results" / "deflection.md"
+
+
+def _timed(fn):
+    t = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - t
+
+
+def main():
+    lines = ["# Linear theory and steady deflection", ""]
+    _, t_scan = _timed(L._threshold_double)
+    lines += [f"- double-precision collocation scan for the threshold guess (cached): {t_scan:.3f} s", ""]
+    lines += ["| dps | threshold() s | eigenfunction+adjoint s | verified digits (vs 2x dps) |", "|---|---|---|---|"]
+    for dps in (50, 1000, 3000):
+        L._threshold_cached.cache_clear()
+        with mp.workdps(dps):
+            th, t_th = _timed(L.threshold)
+            _, t_m = _timed(lambda: (L.eigenfunction(th.Fc, th.omega), L.adjoint(th.Fc, th.omega)))
+        with mp.workdps(2 * dps):
+            ref = L.threshold()
+            err = max(abs(th.Fc - ref.Fc) / ref.Fc, abs(th.omega - ref.omega) / ref.omega)
+            digits = int(-mp.log10(err)) if err else 2 * dps
+        lines.append(f"| {dps} | {t_th:.3f} | {t_m:.3f} | {min(digits, dps)} |")
+    lines += ["", "| F | max rel err (|ell| >= 0.1 max) | max abs err / max|ell| | ms per 1e5 points |",
+              "|---|---|---|---|"]
+    s = np.linspace(0, 1, 1001)[1:]
+    for F in (0.0, 1e-12, 1e-6, 1e-3, 1.0, 37.7, 1e3, 1e4):
+        with mp.workdps(100):
+            if F == 0:
+                ref = np.array([float(mp.mpf(x) ** 2 * (mp.mpf(x) ** 3 - 10 * mp.mpf(x) + 20) / 120) for x in s])
+            else:
+                ref = np.array([float(D.ell_closed_form_mp(mp.mpf(x), mp.mpf(F))) for x in s])
+        v = D.ell(s, F)
+        M = np.abs(ref).max()
+        big = np.abs(ref) >= 0.1 * M
+        big_s = np.linspace(0, 1, 100000)
+        _, t = _timed(lambda: D.ell(big_s, F))
+        lines.append(f"| {F:g} | {np.max(np.abs(v - ref)[big] / np.abs(ref[big])):.1e} | "
+                     f"{np.max(np.abs(v - ref)) / M:.1e} | {t * 1e3:.1f} |")
+    atomic_write_text(OUT, "\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,382 @@
+"""Python API of the compiled amplitude-equation kernel (docs/ARCHITECTURE.md, "Kernel API").
+
+``Kernel(scene)`` loads (building on first use) the C library made of the generated kernel for
+``scene`` and the DOP853 template:
+
+* ``rhs(y, p)``, ``jacobian(y, p)``: eq. (amplitude shear) in real form and its exact Jacobian,
+  for one state or a stack of states (rows);
+* ``linearisation(Abar, nu, p)``: eq. (linearised about quasisteady) as a real matrix,
+  ``steady_residual(Abar, nu, p)``: eq. (amplitude steady);
+* ``integrate(y0, t_end, p, rtol, atol, t_eval=None)``: one trajectory (adaptive DOP853, dense
+  output at ``t_eval``, events: limit cycle, blow-up, decay);
+* ``integrate_batch(Y0, P, t_end, rtol, atol, threads=0)``: many trajectories in one call, on
+  POSIX threads.
+
+State y = (Re A_x, Im A_x, Re A_y, Im A_y) (planar: (Re A_x, Im A_x)); p = (alpha_r, alpha_i,
+beta_r, beta_i, gamma_r, gamma_i, xi_par_r, xi_par_i, xi_perp_r, xi_perp_i, dF, G).
+"""
+from __future__ import annotations
+
+import ctypes
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from derivation import artifacts
+
+from . import build as _build
+from . import emit as _emit
+
+STATUS = {0: "done", 1: "limit_cycle", 2: "blowup", 3: "decay", -1: "nonfinite",
+          -2: "max_steps", -3: "step_too_small", -4: "bad_input"}
+MESSAGES = {
+    0: "reached t_end",
+    1: "limit cycle reached: the phase invariants are stationary (a quasi-steady state)",
+    2: "blow-up: |A| exceeded the threshold",
+    3: "decay: |A| fell below the threshold (steady deflection)",
+    -1: "non-finite state or right-hand side",
+    -2: "maximum number of steps reached",
+    -3: "step size underflow",
+    -4: "bad input (rtol <= 0, atol < 0, t_end < t0 or non-finite parameters)",
+}
+_NOPT = 8
+
+
+class IntegrationError(RuntimeError):
+    """An integration ended in an error status; ``.result`` holds what was computed."""
+
+    def __init__(self, message, result):
+        super().__init__(message)
+        self.result = result
+
+
+@dataclass
+class Trajectory:
+    """One integrated trajectory. ``t``, ``y``: the t_eval points (or every accepted step)."""
+    t: np.ndarray
+    y: np.ndarray
+    status: int
+    t_final: float
+    y_final: np.ndarray
+    nfev: int
+    nstep: int
+    naccept: int
+    nreject: int
+
+    @property
+    def event(self) -> str:
+        return STATUS[self.status]
+
+    @property
+    def message(self) -> str:
+        return MESSAGES[self.status] + f" (t = {self.t_final:.6g})"
+
+    @property
+    def success(self) -> bool:
+        return self.status >= 0
+
+
+@dataclass
+class Batch:
+    """Final states of a batch (row k: trajectory k), with status codes and work counters."""
+    y: np.ndarray
+    t: np.ndarray
+    status: np.ndarray
+    nfev: np.ndarray
+    nstep: np.ndarray
+    naccept: np.ndarray
+    nreject: np.ndarray
+    threads: int = field(default=1)
+
+
+_SOURCE_CACHE: dict = {}
+
+
+def kernel_source(scene: str, equation=None) -> str:
+    """C source of ``scene``'s kernel.
+
+    Default (``equation=None``): generated/kernel_<scene>.c, regenerated from
+    generated/amplitude_equation.json when its recorded hashes (equation file, emitter) are stale
+    or it is missing. With an explicit ``equation`` path the C is emitted in memory.
+    """
+    if scene not in _emit.SCENES:
+        raise ValueError(f"unknown scene {scene!r}; expected one of {_emit.SCENES}")
+    eq_path = Path(equation) if equation is not None else _emit.DEFAULT_EQUATION
+    if not eq_path.exists():
+        c_path = _emit.kernel_path(scene)
+        if equation is None and c_path.exists():
+            return c_path.read_text()
+        raise FileNotFoundError(
+            f"{eq_path}: no amplitude equation to build the kernel from; run "
+            "`python -m derivation derive` (make derive) first")
+    file_sha = artifacts.sha256_bytes(eq_path.read_bytes())
+    key = (file_sha, scene)
+    if key in _SOURCE_CACHE:
+        return _SOURCE_CACHE[key]
+    if equation is None:
+        c_path = _emit.kernel_path(scene)
+        if c_path.exists():
+            text = c_path.read_text()
+            h = _emit.header_hashes(text)
+            if h.get("file") == file_sha and h.get("emitter") == _emit.emitter_sha256():
+                _SOURCE_CACHE[key] = text
+                return text
+        _emit.emit(scenes=[scene])
+        text = c_path.read_text()
+    else:
+        text = _emit.emit_scene(_emit.load_equation(eq_path), scene)
+    _SOURCE_CACHE[key] = text
+    return text
+
+
+def _f64(a, name):
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    return a
+
+
+def _ptr(a):
+    return ctypes.c_void_p(a.ctypes.data)
+
+
+class Kernel:
+    """The compiled kernel of one scene ("full", "shear_free" or "planar")."""
+
+    def __init__(self, scene: str = "full", equation=None, lib_dir=None):
+        self.scene = scene
+        self.c_source = kernel_source(scene, equation)
+        self.library = _build.build(self.c_source, lib_dir)
+        lib = ctypes.CDLL(str(self.library))
+        self._lib = lib
+        lib.sf_scene.restype = ctypes.c_char_p
+        lib.sf_source_sha256.restype = ctypes.c_char_p
+        self.dim = int(lib.sf_dim())
+        self.npar = int(lib.sf_npar())
+        if lib.sf_scene().decode() != scene or lib.sf_nopt() != _NOPT:
+            raise RuntimeError(f"{self.library}: library does not match scene {scene!r}")
+        self.source_sha256 = lib.sf_source_sha256().decode()
+        vp, L, D, I = ctypes.c_void_p, ctypes.c_long, ctypes.c_double, ctypes.c_int
+        for name in ("sf_rhs_many", "sf_jacobian_many"):
+            getattr(lib, name).argtypes = [L, vp, vp, L, vp]
+            getattr(lib, name).restype = None
+        for name in ("sf_linearisation_many", "sf_steady_many"):
+            getattr(lib, name).argtypes = [L, vp, vp, vp, L, vp]
+            getattr(lib, name).restype = None
+        lib.sf_integrate.argtypes = [vp, D, vp, D, D, D, vp, vp, L, vp, vp, vp, vp, L, vp, vp, vp,
+                                     vp]
+        lib.sf_integrate.restype = I
+        lib.sf_integrate_batch.argtypes = [L, vp, vp, L, D, D, D, D, vp, I, vp, vp, vp, vp]
+        lib.sf_integrate_batch.restype = I
+        lib.sf_bench_rhs.argtypes = [vp, vp, L]
+        lib.sf_bench_rhs.restype = D
+
+    def __repr__(self):
+        return f"Kernel({self.scene!r}, dim={self.dim}, library={self.library.name})"
+
+    # -- pointwise evaluation ------------------------------------------------------------------
+    def _points(self, y, p, ylen):
+        y = _f64(y, "y")
+        p = _f64(p, "p")
+        single = y.ndim == 1
+        Y = y.reshape(-1, ylen) if y.size else y.reshape(0, ylen)
+        if y.shape[-1] != ylen:
+            raise ValueError(f"state must have {ylen} components (scene {self.scene!r}), got "
+                             f"shape {y.shape}")
+        if p.shape[-1] != self.npar:
+            raise ValueError(f"parameters must have {self.npar} entries, got shape {p.shape}")
+        if p.ndim == 1:
+            P, stride = p, 0
+        else:
+            P = p.reshape(-1, self.npar)
+            if P.shape[0] != Y.shape[0]:
+                raise ValueError("y and p must have the same number of rows")
+            stride = self.npar
+        return single, Y, P, stride
+
+    def rhs(self, y, p):
+        """Eq. (amplitude shear) in real form at y (shape (dim,) or (n, dim))."""
+        single, Y, P, stride = self._points(y, p, self.dim)
+        out = np.empty_like(Y)
+        self._lib.sf_rhs_many(Y.shape[0], _ptr(Y), _ptr(P), stride, _ptr(out))
+        return out[0] if single else out.reshape(np.shape(y))
+
+    def jacobian(self, y, p):
+        """Exact Jacobian d f_i / d y_j (shape (dim, dim) or (n, dim, dim))."""
+        single, Y, P, stride = self._points(y, p, self.dim)
+        out = np.empty((Y.shape[0], self.dim, self.dim))
+        self._lib.sf_jacobian_many(Y.shape[0], _ptr(Y), _ptr(P), stride, _ptr(out))
+        return out[0] if single else out
+
+    def _abar(self, Abar):
+        a = np.asarray(Abar)
+        if np.iscomplexobj(a):
+            a = np.atleast_1d(a)
+            if a.shape[-1] != self.dim // 2:
+                raise ValueError(f"complex Abar must have {self.dim // 2} components")
+            r = np.empty(a.shape[:-1] + (self.dim,))
+            r[..., 0::2], r[..., 1::2] = a.real, a.imag
+            return r
+        return np.asarray(a, dtype=float)
+
+    def linearisation(self, Abar, nu, p):
+        """Eq. (linearised about quasisteady): the real matrix L with da/dt = L a, for the
+        perturbation a of A = e^(i nu t)(Abar + a). ``Abar``: complex components or real state."""
+        A = self._abar(Abar)
+        single, Y, P, stride = self._points(A, p, self.dim)
+        nu = np.ascontiguousarray(np.broadcast_to(np.asarray(nu, float), (Y.shape[0],)))
+        out = np.empty((Y.shape[0], self.dim, self.dim))
+        self._lib.sf_linearisation_many(Y.shape[0], _ptr(Y), _ptr(nu), _ptr(P), stride, _ptr(out))
+        return out[0] if single else out
+
+    def steady_residual(self, Abar, nu, p):
+        """Eq. (amplitude steady): residual (real form) of the quasi-steady ansatz e^(i nu t) Abar."""
+        A = self._abar(Abar)
+        single, Y, P, stride = self._points(A, p, self.dim)
+        nu = np.ascontiguousarray(np.broadcast_to(np.asarray(nu, float), (Y.shape[0],)))
+        out = np.empty_like(Y)
+        self._lib.sf_steady_many(Y.shape[0], _ptr(Y), _ptr(nu), _ptr(P), stride, _ptr(out))
+        return out[0] if single else out
+
+    # -- integration ---------------------------------------------------------------------------
+    @staticmethod
+    def _options(first_step, max_step, max_steps, limit_cycle_tol, limit_cycle_periods, blowup,
+                 decay):
+        o = np.zeros(_NOPT)
+        o[0] = first_step or 0.0
+        o[1] = max_step or 0.0
+        o[2] = max_steps or 0
+        o[3] = limit_cycle_tol or 0.0
+        o[4] = limit_cycle_periods
+        o[5] = blowup or 0.0
+        o[6] = decay or 0.0
+        if limit_cycle_tol is not None and not limit_cycle_tol > 0:
+            raise ValueError("limit_cycle_tol must be positive (or None to switch the event off)")
+        return o
+
+    def _check_tolerances(self, rtol, atol):
+        if not (np.isfinite(rtol) and rtol > 0):
+            raise ValueError(f"rtol must be positive, got {rtol}")
+        if not (np.isfinite(atol) and atol >= 0):
+            raise ValueError(f"atol must be non-negative, got {atol}")
+
+    def integrate(self, y0, t_end, p, rtol=1e-9, atol=1e-12, t_eval=None, *, t0=0.0,
+                  first_step=None, max_step=None, max_steps=None, limit_cycle_tol=None,
+                  limit_cycle_periods=1.0, blowup=1e10, decay=None, raise_on_error=True):
+        """Integrate from (t0, y0) to t_end with DOP853 (Hairer's control; rtol, atol scalars).
+
+        ``t_eval``: sorted times in [t0, t_end] at which the order-7 dense output is returned;
+        otherwise ``t``, ``y`` hold every accepted step. Events stop the run early: limit cycle
+        (``limit_cycle_tol``, see dop853.c lc_eta), blow-up (|A| > ``blowup``), decay
+        (|A| < ``decay``); t_eval points after an event are NaN. Error statuses (non-finite state,
+        step budget, step underflow) raise IntegrationError unless ``raise_on_error`` is False.
+        """
+        self._check_tolerances(rtol, atol)
+        y0 = _f64(y0, "y0")
+        p = _f64(p, "p")
+        if y0.shape != (self.dim,):
+            raise ValueError(f"y0 must have shape ({self.dim},), got {y0.shape}")
+        if p.shape != (self.npar,):
+            raise ValueError(f"p must have shape ({self.npar},), got {p.shape}")
+        if not np.all(np.isfinite(p)):
+            raise ValueError("parameters must be finite")
+        if not np.all(np.isfinite(y0)):
+            raise FloatingPointError(f"non-finite initial state y0 = {y0}")
+        if not (np.isfinite(t_end) and t_end >= t0):
+            raise ValueError(f"need finite t_end >= t0, got t0 = {t0}, t_end = {t_end}")
+        opts = self._options(first_step, max_step, max_steps, limit_cycle_tol,
+                             limit_cycle_periods, blowup, decay)
+        if t_eval is not None:
+            te = _f64(np.atleast_1d(t_eval), "t_eval")
+            if te.ndim != 1 or np.any(np.diff(te) < 0) or (te.size and (te[0] < t0
+                                                                          or te[-1] > t_end)):
+                raise ValueError("t_eval must be sorted and lie in [t0, t_end]")
+            cap = 0
+        else:
+            te = np.empty(0)
+            cap = 4096
+        while True:
+            ye = np.full((te.size, self.dim), np.nan)
+            trec = np.empty(max(cap, 1))
+            yrec = np.empty((max(cap, 1), self.dim))
+            yfin = np.empty(self.dim)
+            tfin = np.empty(1)
+            ne = np.zeros(1, dtype=np.int64)
+            nr = np.zeros(1, dtype=np.int64)
+            cnt = np.zeros(4, dtype=np.int64)
+            st = self._lib.sf_integrate(_ptr(p), float(t0), _ptr(y0), float(t_end), float(rtol),
+                                        float(atol), _ptr(opts), _ptr(te), te.size, _ptr(ye),
+                                        _ptr(ne), _ptr(trec), _ptr(yrec), cap, _ptr(nr),
+                                        _ptr(yfin), _ptr(tfin), _ptr(cnt))
+            if t_eval is not None or nr[0] <= cap:
+                break
+            cap = int(nr[0])  # the record overflowed: rerun (deterministic) with room for all
+        if t_eval is not None:
+            t_out, y_out = te, ye
+        else:
+            t_out, y_out = trec[: nr[0]].copy(), yrec[: nr[0]].copy()
+        res = Trajectory(t=t_out, y=y_out, status=int(st), t_final=float(tfin[0]), y_final=yfin,
+                         nfev=int(cnt[0]), nstep=int(cnt[1]), naccept=int(cnt[2]),
+                         nreject=int(cnt[3]))
+        if st < 0 and raise_on_error:
+            raise IntegrationError(f"integration failed: {res.message}; last state {yfin}", res)
+        return res
+
+    def integrate_batch(self, Y0, P, t_end, rtol=1e-9, atol=1e-12, threads=0, *, t0=0.0,
+                        first_step=None, max_step=None, max_steps=None, limit_cycle_tol=None,
+                        limit_cycle_periods=1.0, blowup=1e10, decay=None):
+        """Integrate every row of Y0 (shape (n, dim)) with parameters P (shape (npar,) shared, or
+        (n, npar)) to t_end in one call, on ``threads`` POSIX threads (0: all cores). Returns the
+        final states and per-row status codes (no exceptions: check ``status``)."""
+        self._check_tolerances(rtol, atol)
+        Y0 = _f64(Y0, "Y0")
+        if Y0.ndim != 2 or Y0.shape[1] != self.dim:
+            raise ValueError(f"Y0 must have shape (n, {self.dim}), got {Y0.shape}")
+        n = Y0.shape[0]
+        P = _f64(P, "P")
+        if P.shape == (self.npar,):
+            stride = 0
+        elif P.shape == (n, self.npar):
+            stride = self.npar
+        else:
+            raise ValueError(f"P must have shape ({self.npar},) or ({n}, {self.npar})")
+        if not (np.isfinite(t_end) and t_end >= t0):
+            raise ValueError(f"need finite t_end >= t0, got t0 = {t0}, t_end = {t_end}")
+        opts = self._options(first_step, max_step, max_steps, limit_cycle_tol,
+                             limit_cycle_periods, blowup, decay)
+        Y = np.empty_like(Y0)
+        T = np.empty(n)
+        status = np.empty(n, dtype=np.intc)
+        cnt = np.zeros((n, 4), dtype=np.int64)
+        used = self._lib.sf_integrate_batch(n, _ptr(Y0), _ptr(P), stride, float(t0), float(t_end),
+                                            float(rtol), float(atol), _ptr(opts), int(threads),
+                                            _ptr(Y), _ptr(T), _ptr(status), _ptr(cnt))
+        return Batch(y=Y, t=T, status=status.astype(int), nfev=cnt[:, 0], nstep=cnt[:, 1],
+                     naccept=cnt[:, 2], nreject=cnt[:, 3], threads=int(used))
+
+    def ns_per_rhs(self, y, p, n=10_000_000):
+        """Wall-clock nanoseconds per right-hand-side call, timed in C over n dependent calls."""
+        y = _f64(y, "y")
+        p = _f64(p, "p")
+        return float(self._lib.sf_bench_rhs(_ptr(y), _ptr(p), int(n)))
+
+
+def to_state(A) -> np.ndarray:
+    """Real state (Re A_x, Im A_x, Re A_y, Im A_y) from complex components (A_x, A_y).
+
+    >>> to_state([1 + 2j, -3j])
+    array([ 1.,  2.,  0., -3.])
+    """
+    A = np.asarray(A, dtype=complex)
+    y = np.empty(A.shape[:-1] + (2 * A.shape[-1],))
+    y[..., 0::2], y[..., 1::2] = A.real, A.imag
+    return y
+
+
+def to_complex(y) -> np.ndarray:
+    """Complex components (A_x, A_y) from the real state.
+
+    >>> to_complex([1.0, 2.0, 0.0, -3.0])
+    array([1.+2.j, 0.-3.j])
+    """
+    y = np.asarray(y, dtype=float)
+    return y[..., 0::2] + 1j * y[..., 1::2]

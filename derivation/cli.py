@@ -1,0 +1,248 @@
+"""Command line: ``python -m derivation {derive,coefficients,all}``.
+
+``coefficients`` prints Fc, omega and the coefficients of eq. (amplitude shear), each with only
+its verified digits, and writes ``<out>/coefficients.json`` (docs/ARCHITECTURE.md) atomically.
+A rerun with equal inputs (integrands sha256, digits, drag, subset, route, code hash) is served
+from ``<out>/cache/`` and recomputes nothing.  Bad input: one line on stderr, exit status 2,
+nothing written.  Imports stay light (no SymPy) on this path.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+from pathlib import Path
+
+from . import artifacts
+
+KNOWN = ("Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp")
+MAX_DIGITS = 10000
+INTEGRANDS = artifacts.GENERATED / "integrands.json"
+
+
+class UsageError(Exception):
+    """Bad command-line input (reported in one line, exit status 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        raise UsageError(message)
+
+
+def _digits(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise UsageError(f"--digits must be an integer, got {text!r}") from None
+    if not 1 <= n <= MAX_DIGITS:
+        raise UsageError(f"--digits must be between 1 and {MAX_DIGITS}, got {n}")
+    return n
+
+
+def _parser():
+    p = _Parser(prog="python -m derivation", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="command")
+    for name, help_ in (("coefficients", "compute the coefficients with verified digits"),
+                        ("all", "run the derivation, then the coefficients")):
+        c = sub.add_parser(name, help=help_)
+        c.add_argument("--digits", default="15", help="verified significant digits (default 15)")
+        c.add_argument("--only", default=None,
+                       help="comma-separated subset of " + ", ".join(KNOWN[2:]))
+        c.add_argument("--drag", default="1/2", help="drag anisotropy c in (I - c t t), default 1/2")
+        c.add_argument("--shear-free", action="store_true", help="alpha, beta, gamma only (no ell, no xi)")
+        c.add_argument("--integrands", default=None,
+                       help="integrands JSON (default generated/integrands.json) or 'reference'")
+        c.add_argument("--route", choices=("closed", "quad"), default="closed",
+                       help="closed-form exponential quadrature (default) or mpmath.quad")
+        c.add_argument("--out", default=None, help="output folder (default generated/)")
+        c.add_argument("--json", action="store_true", help="print the JSON document instead of a table")
+    sub.add_parser("derive", help="symbolic derivation (writes generated/integrands.json)", add_help=False)
+    return p
+
+
+def _load_integrands(spec):
+    from . import trees
+    if spec == "reference":
+        from .reference import DOCUMENT
+        return DOCUMENT, "reference", artifacts.sha256_bytes(trees.dumps(DOCUMENT).encode())
+    path = Path(spec) if spec else INTEGRANDS
+    if not path.exists():
+        if spec:
+            raise UsageError(f"integrands file not found: {path}")
+        raise UsageError(f"{path} does not exist: run `python -m derivation derive` first "
+                         "(or pass --integrands reference for the hand-typed appendix forms)")
+    try:
+        doc = trees.load(path)
+    except trees.TreeError as exc:
+        raise UsageError(str(exc)) from None
+    return doc, str(path), artifacts.sha256_bytes(path.read_bytes())
+
+
+def _request(args):
+    """Validated request (everything checked before anything is computed or written)."""
+    from .coefficients import NAMES, SHEAR_FREE, parse_drag
+    digits = _digits(args.digits)
+    try:
+        drag = parse_drag(args.drag)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    doc, source, sha = _load_integrands(args.integrands)
+    if doc.get("drag", "1/2") != "c" and parse_drag(doc["drag"]) != drag:
+        raise UsageError(f"{source} was derived for drag c = {doc['drag']}; it cannot give c = {drag}")
+    available = set(doc["coefficients"])
+    if args.only is not None:
+        wanted = [w.strip() for w in args.only.split(",") if w.strip()]
+        if not wanted:
+            raise UsageError("--only needs at least one name")
+        bad = [w for w in wanted if w not in KNOWN]
+        if bad:
+            raise UsageError(f"unknown coefficient(s) {', '.join(bad)} (known: {', '.join(KNOWN)})")
+        names = [w for w in wanted if w not in ("Fc", "omega")]
+        if args.shear_free:
+            shear = [w for w in names if w not in ("Lambda",) + SHEAR_FREE]
+            if shear:
+                raise UsageError(f"--shear-free excludes {', '.join(shear)}")
+    else:
+        # a shear-free derivation has no xi entries: its full set is alpha, beta, gamma
+        names = [n for n in ("Lambda",) + (SHEAR_FREE if args.shear_free else NAMES) if n in available]
+    missing = [n for n in names if n not in available]
+    if missing:
+        raise UsageError(f"{source} has no integrand for {', '.join(missing)}")
+    out = Path(args.out) if args.out else artifacts.GENERATED
+    return {"digits": digits, "drag": drag, "doc": doc, "source": source, "sha": sha,
+            "names": names, "only": sorted(set(names)) if args.only is not None else None,
+            "shear_free": bool(args.shear_free), "route": args.route, "out": out}
+
+
+def _code_hash():
+    from . import coefficients, deflection, expoly, linear, reference, trees
+    return artifacts.source_hash(expoly, trees, coefficients, linear, deflection, reference,
+                                 Path(__file__))
+
+
+def _versions():
+    import mpmath
+    v = {"python": platform.python_version(), "mpmath": mpmath.__version__,
+         "mpmath_backend": mpmath.libmp.BACKEND}
+    try:
+        import gmpy2
+        v["gmpy2"] = gmpy2.version()
+    except ImportError:  # pragma: no cover
+        pass
+    return v
+
+
+def _document(req, result, code):
+    inputs = {"digits": req["digits"], "drag": str(req["drag"]), "only": req["only"],
+              "shear_free": req["shear_free"], "route": req["route"],
+              "integrands": req["source"], "integrands_sha256": req["sha"]}
+    method = ("closed form: exact exponential-polynomial quadrature (derivation/expoly.py)"
+              if req["route"] == "closed" else "mpmath.quad (Gauss-Legendre, chained cumulative "
+              "integrals for variable limits)")
+    return {
+        "schema": 1,
+        "inputs": inputs,
+        "values": result.values,
+        "modes": result.modes,
+        "provenance": {
+            "working_precisions": result.working_precisions,
+            "attempts": result.attempts,
+            "verification": "each value computed at both working precisions; only the "
+                            "significant digits on which both agree are written",
+            "fields_built": result.fields,
+            "method": method,
+            "versions": _versions(),
+            "code_sha256": code,
+            "seconds": round(result.seconds, 4),
+            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        },
+    }
+
+
+def _print_table(doc, cached_path=None, stream=sys.stdout):
+    wp = doc["provenance"]["working_precisions"]
+    order = [k for k in KNOWN if k in doc["values"]]
+    width = max(len(k) for k in order)
+    for k in order:
+        v = doc["values"][k]
+        n = v["digits"]
+        if n == 0:
+            line = f"{k:<{width}} = (no digit verified)"
+        else:
+            line = f"{k:<{width}} = {v['re']}"
+            if "im" in v:
+                im = v["im"]
+                line += f"  {'-' if im.startswith('-') else '+'}{im.lstrip('-')}i"
+        stream.write(f"{line}   [{n} digits verified: dps {wp[0]} vs {wp[1]}]\n")
+    if cached_path:
+        stream.write(f"(cached: {cached_path}; nothing recomputed)\n")
+    else:
+        stream.write(f"({doc['provenance']['seconds']:.3f} s)\n")
+
+
+def coefficients_main(args):
+    req = _request(args)
+    from .coefficients import compute
+    code = _code_hash()
+    key_inputs = {"digits": req["digits"], "drag": str(req["drag"]), "names": req["names"],
+                  "only": req["only"], "shear_free": req["shear_free"], "route": req["route"],
+                  "integrands_sha256": req["sha"], "code": code}
+    key = artifacts.sha256_json(key_inputs)
+    cache_path = req["out"] / "cache" / f"coefficients-{key[:24]}.json"
+    doc = artifacts.read_json(cache_path)
+    cached = doc is not None
+    if not cached:
+        result = compute(req["names"], req["digits"], req["drag"], req["doc"],
+                         shear_free=req["shear_free"], route=req["route"])
+        doc = _document(req, result, code)
+        artifacts.atomic_write_json(cache_path, doc)
+    artifacts.atomic_write_json(req["out"] / "coefficients.json", doc)
+    if args.json:
+        sys.stdout.write(json.dumps(doc, indent=1, sort_keys=True) + "\n")
+    else:
+        _print_table(doc, cache_path if cached else None)
+    return 0
+
+
+def _derive(argv):
+    try:
+        from . import derive
+    except ImportError as exc:
+        raise UsageError(f"the symbolic derivation is not available ({exc})") from None
+    rc = derive.main(list(argv))
+    return 0 if rc is None else int(rc)
+
+
+def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if argv and argv[0] == "derive":
+            return _derive(argv[1:])
+        args = _parser().parse_args(argv)
+        if args.command is None:
+            raise UsageError("a command is required: derive, coefficients or all")
+        if args.command == "all":
+            _request_check_only(args)
+            rc = _derive([])
+            if rc:
+                return rc
+        return coefficients_main(args)
+    except UsageError as exc:
+        sys.stderr.write(f"error: {exc}\n")
+        return 2
+
+
+def _request_check_only(args):
+    """Validate the coefficient options of ``all`` before the (slow) derivation runs."""
+    _digits(args.digits)
+    from .coefficients import parse_drag
+    try:
+        parse_drag(args.drag)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if args.only is not None:
+        bad = [w.strip() for w in args.only.split(",") if w.strip() and w.strip() not in KNOWN]
+        if bad:
+            raise UsageError(f"unknown coefficient(s) {', '.join(bad)} (known: {', '.join(KNOWN)})")

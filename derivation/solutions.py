@@ -1,0 +1,310 @@
+"""Solutions of the expansion at O(eps^1/2) and O(eps), and the O(eps^3/2) fundamental forcing.
+
+Everything is obtained from ``derivation.expansion`` (no forcing typed in) and checked by
+substitution back into the order's equations, constraint and boundary conditions:
+
+* O(eps^1/2) (eqs. sol 1/2, sol 1/2 G): whirling r^W = W varphi E + c.c. with t = r_s, M from the
+  constitutive relation and F from the moment balance; deflection r^G = g ell_c e_x with t, M
+  likewise and F^G by integrating the force balance from the tip condition.
+* O(eps) (eqs. sol1 WW, t1 GW GG, r1 GW GG, M1 GW GG, F1 GW GG): forcing R(2)..R(5) split by
+  origin (WW, GW, GG; "chi" for the tip term -chi e_z); the horizontal parts of the forcing are
+  shown to vanish, so the particular solution is vertical: t_z from the constraint, r by
+  integrating from s = 0, M from the constitutive relation, F_z by integrating the force balance
+  from the tip.  The moment balance and all BCs are then checked.
+* O(eps^3/2): forcing S(2), S(3), S(4) and tip forcing; their E^1 coefficients f(k), h
+  (eqs. fk def, h forcing), split f = fbar + g^2 Delta f (eqs. f decomp, f W, f new).
+
+Results are cached in memory per (shear) flag.  A failed check raises ``DerivationError``.
+
+>>> fundamental_forcing(shear=False)["h"]
+(-W_x*chi*Subs(Derivative(varphi(s), s), s, 1), -W_y*chi*Subs(Derivative(varphi(s), s), s, 1), 0)
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+from sympy import Add, Function, S, Symbol, expand
+
+from . import expansion
+from .model import Fields
+from .symbols import (E, Fc, W, Wc, chi, conj, cross, d_s, ell, ex, ez, fd, g, integrate, p,
+                      reduce, s, vadd, vanishes, varphi, vscale, w_degree, zero)
+
+__all__ = ["DerivationError", "PARTS", "leading", "first_order_forcing", "first_order",
+           "total", "split_parts", "check_order", "fundamental_forcing", "third_order_forcing"]
+
+#: origins of O(eps) terms (Appendix A.3): whirling self-interaction, shear-whirling,
+#: shear self-interaction, and the tip term from F = Fc + eps chi
+PARTS = ("WW", "GW", "GG", "chi")
+
+
+class DerivationError(RuntimeError):
+    """A derived object failed its check against the order's equations."""
+
+
+def total(parts):
+    """Sum of a dict of ``Fields`` parts."""
+    ps = list(parts.values())
+    return Fields(*[vadd(*[getattr(x, n) for x in ps]) for n in ("r", "t", "F", "M")])
+
+
+def _fields_map(fn, f):
+    return Fields(*[tuple(fn(x) for x in getattr(f, n)) for n in ("r", "t", "F", "M")])
+
+
+# --- O(eps^1/2) ------------------------------------------------------------------------------
+@lru_cache(maxsize=None)
+def _leading(shear):
+    o = expansion.order(1, shear)
+    parts = {}
+    # whirling: r = W varphi E + c.c. (eq. phi def text), t from eq. (a), M from eq. (d),
+    # F from the moment balance (c): e_z x F = -(M_s + Fc e_z x t) for horizontal F
+    mode = fd(varphi, 0, s) * E
+    r = vadd(vscale(mode, W), vscale(conj(mode), Wc))
+    parts["W"] = _complete_horizontal(o, r, force_from="moment")
+    if shear:
+        parts["G"] = _complete_horizontal(o, vscale(g * ell(s), ex), force_from="tip")
+    return parts
+
+
+def _complete_horizontal(o, r, force_from):
+    """t, M, F for a horizontal O(eps^1/2) displacement r (see module docstring)."""
+    t = d_s(r)
+    M = cross(ez, d_s(t))
+    if force_from == "moment":
+        lhs = vadd(d_s(M), vscale(Fc, cross(ez, t)))
+        F = cross(ez, lhs)  # e_z x (e_z x F) = -F for horizontal F
+    else:
+        # integrate the force balance (b) from the tip condition F + Fc t = 0 (steady part)
+        Fprime = _solve_force_derivative(o, Fields(r, t, zero, M), o.equations["b"].forcing)
+        tip = tuple(-Fc * x.subs(s, 1) for x in t)
+        F = tuple(tip[i] - _int_from(Fprime[i], s, 1) for i in range(3))
+    return Fields(r, t, tuple(reduce(x) for x in F), M)
+
+
+def _int_from(f, lo, hi):
+    """int_lo^hi f(s -> v) dv with a fresh variable (f may contain integrals bound by p)."""
+    v = sp.Dummy("v", real=True)
+    return integrate(f.subs(s, v), v, lo, hi)
+
+
+def leading(shear=True):
+    """O(eps^1/2) solution parts {"W": whirling, "G": deflection} (eqs. sol 1/2, sol 1/2 G).
+
+    Checked by substitution into the O(eps^1/2) problem.  No "G" part when ``shear=False``.
+    """
+    parts = _leading(bool(shear))
+    _checked_leading(bool(shear))
+    return dict(parts)
+
+
+@lru_cache(maxsize=None)
+def _checked_leading(shear):
+    check_order(1, total(_leading(shear)), {}, shear)
+    return True
+
+
+# --- checks ----------------------------------------------------------------------------------
+def check_order(k, sol, lower, shear=True, label=""):
+    """Raise ``DerivationError`` unless ``sol`` solves the O(delta^k) problem given ``lower``."""
+    o = expansion.order(k, shear)
+    frc = expansion.forcing(k, lower, shear) if lower else _own_forcing(o)
+    here = {k: sol}
+    bad = []
+    for name, eq in o.equations.items():
+        res = expansion.substitute(eq.operator, here)
+        for i, (a, b) in enumerate(zip(res, frc[name])):
+            if not vanishes(a - b):
+                bad.append(f"eq ({name}) component {'xyz'[i]}")
+    if not vanishes(expansion.substitute(o.constraint.operator, here) - frc["constraint"]):
+        bad.append("constraint")
+    for name, bc in o.bcs.items():
+        res = expansion.substitute(bc.operator, here)
+        for i, (a, b) in enumerate(zip(res, frc[name])):
+            if not vanishes(a - b):
+                bad.append(f"bc {name} component {'xyz'[i]}")
+    if bad:
+        raise DerivationError(f"O(delta^{k}) solution {label} fails: {', '.join(bad)}")
+    return True
+
+
+def _own_forcing(o):
+    out = {name: o.equations[name].forcing for name in o.equations}
+    out["constraint"] = o.constraint.forcing
+    out.update({name: bc.forcing for name, bc in o.bcs.items()})
+    return out
+
+
+# --- O(eps) ----------------------------------------------------------------------------------
+def split_parts(expr):
+    """Split an O(eps) expression by origin: {"WW", "GW", "GG", "chi"} (degree in W and g)."""
+    out = {k: S.Zero for k in PARTS}
+    for term in Add.make_args(expand(expr)):
+        if term == 0:
+            continue
+        gd = sp.degree(term, g) if term.has(g) else 0
+        wd = w_degree(term)
+        key = {(2, 0): "WW", (1, 1): "GW", (0, 2): "GG"}.get((wd, gd))
+        if term.has(chi):
+            key = "chi" if (wd, gd) == (0, 0) else None
+        if key is None:
+            raise DerivationError(f"unexpected O(eps) term {term}")
+        out[key] += term
+    return out
+
+
+@lru_cache(maxsize=None)
+def _first_order_forcing(shear):
+    lower = {1: total(_leading(shear))}
+    frc = expansion.forcing(2, lower, shear)
+    names = {"R1": "a", "R2": "b", "R3": "c", "R4": "d", "tip": "F1", "M1": "M1",
+             "r0": "r0", "t0": "t0"}
+    parts = {k: {} for k in _parts(shear)}
+    for label, key in names.items():
+        comps = [split_parts(reduce(x)) for x in frc[key]]
+        for part in parts:
+            parts[part][label] = tuple(cp[part] for cp in comps)
+    r5 = split_parts(reduce(frc["constraint"]))
+    for part in parts:
+        parts[part]["R5"] = r5[part]
+    for label in ("R1", "M1", "r0", "t0"):
+        for part in parts:
+            if any(not vanishes(x) for x in parts[part][label]):
+                raise DerivationError(f"O(eps) forcing {label} ({part}) is not zero")
+    return parts
+
+
+def _parts(shear):
+    return PARTS if shear else ("WW", "chi")
+
+
+def first_order_forcing(shear=True):
+    """O(eps) forcing by origin: {part: {"R2", "R3", "R4": vectors, "R5": scalar, "tip": vector}}.
+
+    R(2)..R(5) are the forcing of eqs. (eqs 1 b-d) and (constraint 1); "tip" is the right-hand
+    side of (bcs 1 c).  Parts: "WW", "GW", "GG" (shear only) and "chi".
+    """
+    fr = _first_order_forcing(bool(shear))
+    return {part: {k: fr[part][k] for k in ("R2", "R3", "R4", "R5", "tip")} for part in fr}
+
+
+def _solve_force_derivative(o, fields, forcing_b):
+    """dF/ds from the force balance (b) at order ``o`` with r, t known (F enters only via F_s)."""
+    Fp = [Function(f"_Fprime_{a}") for a in "xyz"]
+    ph = [Symbol(f"_Fp_{a}") for a in "xyz"]
+    trial = Fields(fields.r, fields.t, tuple(sp.Integral(f(p), (p, 0, s)) for f in Fp), fields.M)
+    res = expansion.substitute(o.equations["b"].operator, {o.k: trial})
+    eqs = [sp.expand(a - b).subs({f(s): y for f, y in zip(Fp, ph)}) for a, b in zip(res, forcing_b)]
+    if any(e.has(*Fp) for e in eqs):
+        raise DerivationError("force balance involves F beyond F_s")
+    sol = sp.solve(eqs, ph, dict=True)
+    if len(sol) != 1:
+        raise DerivationError("force balance does not determine F_s")
+    return tuple(sol[0][y] for y in ph)
+
+
+@lru_cache(maxsize=None)
+def _first_order(shear):
+    o = expansion.order(2, shear)
+    fr = _first_order_forcing(shear)
+    sols = {}
+    for part, R in fr.items():
+        # verticality is a check: horizontal forcing must vanish
+        for label in ("R2", "R3", "R4"):
+            if not (vanishes(R[label][0]) and vanishes(R[label][1])):
+                raise DerivationError(f"O(eps) forcing {label} ({part}) is not vertical")
+        # t: the constraint's operator is e_z.t (checked below by substitution)
+        X = Symbol("_tz")
+        con = expansion.substitute(o.constraint.operator, {2: Fields(zero, (0, 0, X), zero, zero)})
+        tz = reduce(sp.solve(con - R["R5"], X)[0])
+        t = (S.Zero, S.Zero, tz)
+        # r from eq. (a) and r = 0 at s = 0
+        r = (S.Zero, S.Zero, _int_from(tz, 0, s))
+        # M from eq. (d): operator(M, t) = R4
+        Ms = [Symbol(f"_M{a}") for a in "xyz"]
+        resd = expansion.substitute(o.equations["d"].operator, {2: Fields(r, t, zero, tuple(Ms))})
+        msol = sp.solve([a - b for a, b in zip(resd, R["R4"])], Ms, dict=True)[0]
+        M = tuple(reduce(msol[m]) for m in Ms)
+        # F: vertical, dF_z/ds from the force balance, integrated from the tip (bcs 1 c)
+        Fp = _solve_force_derivative(o, Fields(r, t, zero, M), R["R2"])
+        tipF = tuple(R["tip"][i] - Fc * t[i].subs(s, 1) for i in range(3))
+        F = tuple(reduce(tipF[i] - _int_from(Fp[i], s, 1)) for i in range(3))
+        if not (vanishes(F[0]) and vanishes(F[1])):
+            raise DerivationError(f"O(eps) force ({part}) is not vertical")
+        sols[part] = Fields(r, t, F, M)
+    return sols
+
+
+@lru_cache(maxsize=None)
+def _checked_first_order(shear):
+    sols = _first_order(shear)
+    lower = {1: total(_leading(shear))}
+    # the whole O(eps) solution solves the O(eps) problem (moment balance included)
+    check_order(2, total(sols), lower, shear, label="(all parts)")
+    return True
+
+
+def first_order(shear=True):
+    """O(eps) particular solution by origin {"WW", "GW", "GG", "chi": Fields} (all vertical).
+
+    Checked: moment balance (eqs 1 c) identically satisfied, all BCs hold.
+    """
+    sols = _first_order(bool(shear))
+    _checked_first_order(bool(shear))
+    return dict(sols)
+
+
+# --- O(eps^3/2) ------------------------------------------------------------------------------
+@lru_cache(maxsize=None)
+def _fundamental(shear):
+    lower = {1: total(_leading(shear)), 2: total(_first_order(shear))}
+    frc = expansion.forcing(3, lower, shear, harmonic=1)
+    out = {"f2": frc["b"], "f3": frc["c"], "f4": frc["d"], "h": frc["F1"]}
+    out = {k: tuple(reduce(x) for x in v) for k, v in out.items()}
+    for k, v in out.items():
+        if not vanishes(v[2]):
+            raise DerivationError(f"fundamental forcing {k} is not horizontal: {v[2]}")
+        out[k] = (v[0], v[1], S.Zero)
+    for key in ("a", "M1", "r0", "t0"):
+        if any(not vanishes(x) for x in frc[key]):
+            raise DerivationError(f"unexpected fundamental forcing in ({key})")
+    if not vanishes(frc["constraint"]):
+        raise DerivationError("unexpected fundamental forcing in the constraint")
+    return out
+
+
+def fundamental_forcing(shear=True):
+    """E^1 coefficients of the O(eps^3/2) forcing (eqs. fk def, h forcing, f decomp).
+
+    Returns {"f2", "f3", "f4", "h": horizontal 3-vectors (E removed),
+    "fbar": {"f2", "f3", "f4", "h"} (the g = 0 part, eq. f W),
+    "Delta_f": {"f2", "f3", "f4", "h"} (coefficient of g^2, eq. f new) or None if shear=False}.
+    Expressions in W, Wc, dW, chi, g, c, Fc, omega, varphi, varphic, ell and nested Integrals.
+    """
+    shear = bool(shear)
+    f = _fundamental(shear)
+    out = dict(f)
+    out["fbar"] = {k: tuple(reduce(expand(x).subs(g, 0)) for x in v) for k, v in f.items()}
+    if shear:
+        dfs = {}
+        for k, v in f.items():
+            comps = []
+            for x in v:
+                ex_ = expand(x)
+                poly = sp.Poly(ex_, g)
+                if poly.degree() > 2 or poly.coeff_monomial(g) != 0:
+                    raise DerivationError(f"{k}: fundamental forcing not of the form a + g^2 b")
+                comps.append(reduce(poly.coeff_monomial(g**2)))
+            dfs[k] = tuple(comps)
+        out["Delta_f"] = dfs
+    else:
+        out["Delta_f"] = None
+    return out
+
+
+def third_order_forcing(shear=True, harmonic=1):
+    """O(eps^3/2) forcing S(2), S(3), S(4) and the tip forcing (E^``harmonic`` coefficient)."""
+    lower = {1: total(_leading(bool(shear))), 2: total(_first_order(bool(shear)))}
+    frc = expansion.forcing(3, lower, bool(shear), harmonic=harmonic)
+    return {"S2": frc["b"], "S3": frc["c"], "S4": frc["d"], "tip": frc["F1"]}

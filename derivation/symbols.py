@@ -1,0 +1,521 @@
+"""Symbols and bookkeeping shared by the symbolic derivation (model -> expansion -> solutions).
+
+Conventions (DESIGN.md, "Symbolic bookkeeping"):
+
+* ``delta`` = eps^(1/2) orders the expansion; ``c`` is the drag anisotropy of the resistive-force
+  law (I - c t t) (the paper has c = 1/2) and stays symbolic.
+* ``E`` stands for e^{i omega tau}: a fast-time harmonic n is the coefficient of E^n, conj(E) = 1/E,
+  and d/dtau E^n = i n omega E^n.
+* Vectors are 3-tuples (x, y, z) of expressions.  The complex amplitude W(T) and its conjugate are
+  independent symbols ``W_x, W_y`` / ``Wc_x, Wc_y``; ``dW_x`` ... stand for dW/dT.
+* ``varphi`` (eq. phi def text, varphi(1) = 1), its conjugate ``varphic`` and ``ell`` (ell_c,
+  eq. lc problem, real) are undefined functions; their derivatives are ordinary ``Derivative``
+  nodes, values at points are ``Subs`` nodes (or ``varphi(1)``), nested integrals are explicit
+  ``Integral(body, (p, lo, hi))`` nodes.
+
+>>> reduce(fd(varphi, 4, s))
+-Fc*Derivative(varphi(s), (s, 2)) - I*omega*varphi(s)
+>>> conj(I*W_x*E*varphi(s))
+-I*Wc_x*varphic(s)/E
+>>> harmonic(d_tau(W_x*E + Wc_x/E), 1)
+I*W_x*omega
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import sympy as sp
+from sympy import (Add, Derivative, Function, I, Integer, Integral, Mul, Pow, S, Subs, Symbol,
+                   Tuple, expand)
+from sympy.core.function import AppliedUndef
+
+__all__ = [
+    "s", "p", "q", "tau", "T", "Fc", "omega", "g", "chi", "c", "delta", "E",
+    "W_x", "W_y", "Wc_x", "Wc_y", "dW_x", "dW_y", "dWc_x", "dWc_y",
+    "W", "Wc", "dW", "dWc",
+    "varphi", "varphic", "ell", "FIELDS", "register_conjugate_pair",
+    "ex", "ey", "ez", "zero", "dot", "cross", "vadd", "vsub", "vscale", "vexpand", "vmap",
+    "is_zero_vector", "conj", "harmonic", "harmonics", "d_tau", "d_T", "d_s", "fd", "reduce",
+    "integrate", "vanishes", "w_degree",
+]
+
+# --- scalars ---------------------------------------------------------------------------------
+s, p, q = sp.symbols("s p q", real=True)
+tau, T = sp.symbols("tau T", real=True)
+Fc, omega, g, chi = sp.symbols("Fc omega g chi", positive=True)
+c = Symbol("c", nonnegative=True)
+delta = Symbol("delta", positive=True)
+E = Symbol("E")
+
+W_x, W_y, Wc_x, Wc_y = sp.symbols("W_x W_y Wc_x Wc_y")
+dW_x, dW_y, dWc_x, dWc_y = sp.symbols("dW_x dW_y dWc_x dWc_y")
+W = (W_x, W_y, S.Zero)
+Wc = (Wc_x, Wc_y, S.Zero)
+dW = (dW_x, dW_y, S.Zero)
+dWc = (dWc_x, dWc_y, S.Zero)
+
+# --- fields ----------------------------------------------------------------------------------
+varphi = Function("varphi")
+varphic = Function("varphic")
+ell = Function("ell", real=True)
+
+#: every undefined function the derivation knows about (B2 registers the adjoint pair)
+FIELDS = {varphi, varphic, ell}
+
+_SYMBOL_CONJ = {I: -I, E: 1 / E, W_x: Wc_x, W_y: Wc_y, Wc_x: W_x, Wc_y: W_y,
+                dW_x: dWc_x, dW_y: dWc_y, dWc_x: dW_x, dWc_y: dW_y}
+_FUNC_CONJ = {varphi: varphic, varphic: varphi, ell: ell}
+
+# integration variables: depth 1 is p, depth 2 is q, deeper ones get fresh real names
+_BOUND_NAMES = [p, q] + [Symbol(f"p{k}", real=True) for k in range(3, 8)]
+
+
+def register_conjugate_pair(f, fc, bcs=None, ode=None):
+    """Make ``conj`` swap the undefined functions ``f`` and ``fc``; optionally teach ``reduce``
+    boundary values ``bcs = {(k, point): value}`` (for ``f``; the conjugate values are derived)
+    and an ODE ``ode(k_minus_4_expr_builder)``: see ``_ODES``.
+
+    Used by the secularity stage for the adjoint eigenfunction.
+    """
+    FIELDS.add(f)
+    FIELDS.add(fc)
+    _FUNC_CONJ[f] = fc
+    _FUNC_CONJ[fc] = f
+    if bcs:
+        _BCS[f] = dict(bcs)
+        _BCS[fc] = {key: conj(val) for key, val in bcs.items()}
+    if ode:
+        _ODES[f] = ode[0]
+        _ODES[fc] = ode[1]
+    _fd_reduced.cache_clear()
+
+
+# --- vectors ---------------------------------------------------------------------------------
+ex = (S.One, S.Zero, S.Zero)
+ey = (S.Zero, S.One, S.Zero)
+ez = (S.Zero, S.Zero, S.One)
+zero = (S.Zero, S.Zero, S.Zero)
+
+
+def dot(a, b):
+    """a . b (bilinear, no conjugation: the paper's complex dot product).
+
+    >>> dot(W, Wc)
+    W_x*Wc_x + W_y*Wc_y
+    """
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    """a x b.
+
+    >>> cross(ez, ex)
+    (0, 1, 0)
+    """
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def vadd(*vs):
+    """Sum of vectors."""
+    return tuple(Add(*comps) for comps in zip(*vs))
+
+
+def vsub(a, b):
+    """a - b."""
+    return tuple(x - y for x, y in zip(a, b))
+
+
+def vscale(k, v):
+    """Scalar times vector."""
+    return tuple(k * x for x in v)
+
+
+def vmap(fn, v):
+    """Apply ``fn`` to each component."""
+    return tuple(fn(x) for x in v)
+
+
+def vexpand(v):
+    """Expand each component."""
+    return tuple(expand(x) for x in v)
+
+
+def is_zero_vector(v):
+    """True if every component reduces to 0 (``vanishes``)."""
+    return all(vanishes(x) for x in v)
+
+
+# --- conjugation -----------------------------------------------------------------------------
+def conj(expr):
+    """Complex conjugate of ``expr`` (the "c.c." map).
+
+    I -> -I, E -> 1/E, W <-> Wc, dW <-> dWc, varphi <-> varphic (and any registered pair);
+    real symbols, ell and integration variables unchanged; recurses into Derivative, Integral and
+    Subs nodes (whose variables are real).  Vectors (tuples) are conjugated componentwise.
+
+    >>> conj(Integral(varphi(p) * E, (p, 0, s)) + I)
+    Integral(varphic(p)/E, (p, 0, s)) - I
+    """
+    if isinstance(expr, tuple):
+        return tuple(conj(x) for x in expr)
+    return _conj(sp.sympify(expr))
+
+
+def _conj(e):
+    if e in _SYMBOL_CONJ:
+        return _SYMBOL_CONJ[e]
+    if e.is_Atom:
+        if e.is_number and not e.is_real:
+            return sp.conjugate(e)
+        return e
+    if isinstance(e, AppliedUndef):
+        f = _FUNC_CONJ.get(e.func, e.func)
+        return f(*[_conj(a) for a in e.args])
+    return e.func(*[_conj(a) for a in e.args])
+
+
+# --- harmonics and time derivatives ----------------------------------------------------------
+def harmonics(expr):
+    """Dict n -> coefficient of E^n of ``expr`` (a Laurent polynomial in E).
+
+    >>> harmonics(E**2 + 3 + W_x/E) == {2: 1, 0: 3, -1: W_x}
+    True
+    """
+    out = {}
+    for term in Add.make_args(expand(expr)):
+        coeff, n = term.as_coeff_exponent(E)
+        if coeff.has(E) or not n.is_Integer:
+            raise ValueError(f"term {term} is not a monomial in E")
+        out[int(n)] = out.get(int(n), S.Zero) + coeff
+    return out
+
+
+def harmonic(expr, n):
+    """Coefficient of E^n in ``expr`` (componentwise for vectors).
+
+    >>> harmonic(W_x*E + Wc_x/E + 5, -1)
+    Wc_x
+    """
+    if isinstance(expr, tuple):
+        return tuple(harmonic(x, n) for x in expr)
+    return harmonics(expr).get(n, S.Zero)
+
+
+def d_tau(expr):
+    """Fast-time derivative of an expression in E-form: E^n -> i n omega E^n."""
+    if isinstance(expr, tuple):
+        return tuple(d_tau(x) for x in expr)
+    return I * omega * E * sp.diff(expr, E)
+
+
+_DW = ((W_x, dW_x), (W_y, dW_y), (Wc_x, dWc_x), (Wc_y, dWc_y))
+
+
+def d_T(expr):
+    """Slow-time derivative of an expression in E-form: W -> dW/dT (chain rule).
+
+    >>> d_T(W_x**2)
+    2*W_x*dW_x
+    """
+    if isinstance(expr, tuple):
+        return tuple(d_T(x) for x in expr)
+    return Add(*[dw * sp.diff(expr, w) for w, dw in _DW])
+
+
+def d_s(expr, k=1):
+    """k-th arc-length derivative (componentwise for vectors)."""
+    if isinstance(expr, tuple):
+        return tuple(d_s(x, k) for x in expr)
+    return sp.diff(expr, s, k) if k else expr
+
+
+def w_degree(term):
+    """Total degree of a monomial in the amplitude symbols (W, Wc, dW, dWc).
+
+    >>> w_degree(3*W_x*Wc_y**2*E)
+    3
+    """
+    d = 0
+    for f in Mul.make_args(term):
+        b, e = f.as_base_exp()
+        if b in (W_x, W_y, Wc_x, Wc_y, dW_x, dW_y, dWc_x, dWc_y):
+            d += int(e)
+    return d
+
+
+# --- field values, ODE reduction, boundary values --------------------------------------------
+def fd(f, k, x):
+    """k-th derivative of field ``f`` at ``x`` (a symbol, or a number for a boundary value).
+
+    >>> fd(varphi, 1, 1)
+    Subs(Derivative(varphi(s), s), s, 1)
+    """
+    x = sp.sympify(x)
+    if k == 0:
+        return f(x)
+    if isinstance(x, Symbol):
+        return Derivative(f(x), (x, k))
+    return Subs(Derivative(f(s), (s, k)), s, x)
+
+
+def _ode_varphi(k, x, sign):
+    # varphi'''' = -Fc varphi'' - i omega varphi (eq. phi def text); sign=-1 for the conjugate
+    return -Fc * _fd_reduced(_VC[sign], k - 2, x) + sign * (-I) * omega * _fd_reduced(_VC[sign], k - 4, x)
+
+
+def _ode_ell(k, x):
+    # ell_c'''' = s - Fc ell_c'' (eq. lc problem), differentiated k - 4 times
+    src = x if k == 4 else (S.One if k == 5 else S.Zero)
+    return src - Fc * _fd_reduced(ell, k - 2, x)
+
+
+_VC = {1: varphi, -1: varphic}
+_ODES = {varphi: lambda k, x: _ode_varphi(k, x, 1),
+         varphic: lambda k, x: _ode_varphi(k, x, -1),
+         ell: _ode_ell}
+# known boundary values {(derivative order, point): value} (eqs. phi def text, lc problem)
+_BCS = {
+    varphi: {(0, 0): S.Zero, (1, 0): S.Zero, (2, 1): S.Zero, (3, 1): S.Zero, (0, 1): S.One},
+    varphic: {(0, 0): S.Zero, (1, 0): S.Zero, (2, 1): S.Zero, (3, 1): S.Zero, (0, 1): S.One},
+    ell: {(0, 0): S.Zero, (1, 0): S.Zero, (2, 1): S.Zero, (3, 1): S.Zero},
+}
+
+
+@lru_cache(maxsize=None)
+def _fd_reduced(f, k, x):
+    """k-th derivative of f at x with order >= 4 eliminated and boundary values applied."""
+    if k >= 4 and f in _ODES:
+        return expand(_ODES[f](k, x))
+    if not isinstance(x, Symbol):
+        val = _BCS.get(f, {}).get((k, x))
+        if val is not None:
+            return val
+    return fd(f, k, x)
+
+
+def _field_derivative(e):
+    """(f, k, x) if ``e`` is a field, or a plain derivative of one, at a symbol x; else None."""
+    if isinstance(e, AppliedUndef) and e.func in FIELDS and len(e.args) == 1:
+        return e.func, 0, e.args[0]
+    if isinstance(e, Derivative) and isinstance(e.expr, AppliedUndef) and e.expr.func in FIELDS:
+        (x,) = e.expr.args
+        if all(v == x for v in e.variables):
+            return e.expr.func, e.derivative_count, x
+    return None
+
+
+def reduce(expr, ell_first_integral=False):
+    """Normal form of an expression in the fields.
+
+    * derivatives of order >= 4 of varphi, varphic, ell (any argument) are eliminated with their
+      ODEs (eqs. phi def text, lc problem);
+    * known boundary values are applied: varphi(0) = varphi'(0) = varphi''(1) = varphi'''(1) = 0,
+      varphi(1) = 1, ell(0) = ell'(0) = ell''(1) = ell'''(1) = 0, the same for the conjugate;
+    * integrals are put in a linear normal form: body expanded, split term by term, factors free
+      of the integration variable taken out, polynomial and exact-derivative terms integrated
+      (f^(k+1) f^(k)^n -> f^(k)^(n+1)/(n+1)), empty ranges dropped, and integration variables
+      renamed by nesting depth (p outermost, then q) so equal integrals compare equal.
+    * ``ell_first_integral=True`` also eliminates ell''' by the first integral (eq. ellc relation)
+      ell''' = (x^2 - 1)/2 + Fc ell'(1) - Fc ell'.
+
+    Vectors (tuples) are reduced componentwise.
+
+    >>> reduce(Integral(2*varphi(p)*Derivative(varphi(p), p), (p, 0, s)))
+    varphi(s)**2
+    >>> reduce(fd(ell, 5, 1))
+    1
+    """
+    if isinstance(expr, tuple):
+        return tuple(reduce(x, ell_first_integral) for x in expr)
+    e = _Reducer(ell_first_integral).run(sp.sympify(expr))
+    return _canon_bound(e)
+
+
+class _Reducer:
+    def __init__(self, ell_first_integral):
+        self.ell3 = ell_first_integral
+        self.memo = {}
+
+    def field(self, f, k, x):
+        out = _fd_reduced(f, k, x)
+        if self.ell3:
+            out = out.replace(lambda a: _is_ell3(a), lambda a: _ell3_value(a))
+        return out
+
+    def run(self, e):
+        if e.is_Atom:
+            return e
+        hit = self.memo.get(e)
+        if hit is not None:
+            return hit
+        out = self._run(e)
+        self.memo[e] = out
+        return out
+
+    def _run(self, e):
+        m = _field_derivative(e)
+        if m is not None:
+            return self.field(*m)
+        if isinstance(e, Subs):
+            m = _field_derivative(e.expr)
+            if m is not None and len(e.variables) == 1 and m[2] == e.variables[0]:
+                return self.field(m[0], m[1], e.point[0])
+            return Subs(self.run(e.expr), e.variables, e.point).doit()
+        if isinstance(e, AppliedUndef) and e.func in FIELDS and len(e.args) == 1:
+            return self.field(e.func, 0, self.run(e.args[0]))
+        if isinstance(e, Integral):
+            return self.integral(e)
+        if isinstance(e, Derivative):
+            inner = self.run(e.expr)
+            return self.run(sp.diff(inner, *e.variable_count))
+        return e.func(*[self.run(a) for a in e.args])
+
+    def integral(self, e):
+        body = e.function
+        lims = list(e.limits)
+        # nested single-limit form: innermost limit first in sympy's list
+        for lim in lims[:-1]:
+            body = Integral(body, lim)
+        v, lo, hi = lims[-1]
+        return self.integrate(self.run(body), v, self.run(lo), self.run(hi))
+
+    def integrate(self, body, v, lo, hi):
+        if lo == hi:
+            return S.Zero
+        out = []
+        for term in Add.make_args(expand(body)):
+            indep, dep = term.as_independent(v, as_Add=False)
+            out.append(indep * self._integrate_factor(dep, v, lo, hi))
+        return Add(*out)
+
+    def _integrate_factor(self, dep, v, lo, hi):
+        if dep == 1:
+            return hi - lo
+        if dep.is_polynomial(v) and dep.free_symbols <= {v}:
+            anti = sp.integrate(dep, v)
+            return expand(anti.subs(v, hi) - anti.subs(v, lo))
+        anti = _exact_antiderivative(dep, v)
+        if anti is not None:
+            return self.run(anti.subs(v, hi)) - self.run(anti.subs(v, lo))
+        return Integral(dep, (v, lo, hi))
+
+
+def _exact_antiderivative(dep, v):
+    """Antiderivative of u^(k+1) * (u^(k))^n for a field u (n >= 0), else None."""
+    factors = {}
+    for f in Mul.make_args(dep):
+        b, ex_ = f.as_base_exp()
+        m = _field_derivative(b)
+        if m is None or m[2] != v or not ex_.is_Integer or ex_ < 1:
+            return None
+        factors[(m[0], m[1])] = int(ex_)
+    if len(factors) == 1:
+        ((f, k), n), = factors.items()
+        if n == 1 and k >= 1:
+            return fd(f, k - 1, v)
+        return None
+    if len(factors) == 2:
+        (a, na), (b, nb) = sorted(factors.items(), key=lambda kv: kv[0][1])
+        if a[0] == b[0] and b[1] == a[1] + 1 and nb == 1:
+            return fd(a[0], a[1], v) ** (na + 1) / (na + 1)
+    return None
+
+
+def _is_ell3(a):
+    m = _field_derivative(a)
+    if m is not None:
+        return m[0] is ell and m[1] == 3
+    if isinstance(a, Subs):
+        m = _field_derivative(a.expr)
+        return m is not None and m[0] is ell and m[1] == 3
+    return False
+
+
+def _ell3_value(a):
+    # eq. (ellc relation): ell_c''' + Fc ell_c' = (x^2 - 1)/2 + Fc ell_c'(1)
+    if isinstance(a, Subs):
+        x = a.point[0]
+    else:
+        x = _field_derivative(a)[2]
+    return (x**2 - 1) / 2 + Fc * fd(ell, 1, 1) - Fc * _fd_reduced(ell, 1, x)
+
+
+def _canon_bound(e, depth=0, outer=()):
+    """Rename integration variables: each integral variable becomes the first of p, q, p3, ...
+    not used by an enclosing integral nor free in the whole expression, so equal integrals
+    compare equal.  Multi-limit integrals (sympy merges Integral(Integral(f, l1), l2)) are
+    named outermost first."""
+    if not e.has(Integral):
+        return e
+    e = _uniquify(e)
+    names = {}
+    _assign(e, set(outer) | e.free_symbols, names)
+    return e.xreplace(names)
+
+
+def _uniquify(e):
+    # bottom-up: every bound variable becomes a fresh Dummy, so later renaming is a plain xreplace
+    if e.is_Atom or not e.has(Integral):
+        return e
+    args = [_uniquify(a) for a in e.args]
+    if not isinstance(e, Integral):
+        return e.func(*args)
+    body = args[0]
+    lims = [list(lim) for lim in args[1:]]
+    for j, lim in enumerate(lims):          # innermost first
+        v = lim[0]
+        d = sp.Dummy(v.name, real=True)
+        body = body.xreplace({v: d})
+        for i in range(j):
+            lims[i][1] = lims[i][1].xreplace({v: d})
+            lims[i][2] = lims[i][2].xreplace({v: d})
+        lim[0] = d
+    return Integral(body, *[tuple(lim) for lim in lims])
+
+
+def _assign(e, used, names):
+    if e.is_Atom or not e.has(Integral):
+        return
+    if isinstance(e, Integral):
+        used = set(used)
+        for lim in reversed(e.limits):      # outermost first
+            target = next(n for n in _BOUND_NAMES if n not in used)
+            used.add(target)
+            names[lim[0]] = target
+        _assign(e.function, used, names)
+        return
+    for a in e.args:
+        _assign(a, used, names)
+
+
+def integrate(body, v, lo, hi):
+    """int_lo^hi body dv in the normal form of ``reduce`` (see there).
+
+    >>> integrate(Derivative(ell(p), (p, 2)), p, s, 1)
+    -Derivative(ell(s), s) + Subs(Derivative(ell(s), s), s, 1)
+    """
+    r = _Reducer(False)
+    out = r.integrate(r.run(sp.sympify(body)), v, r.run(sp.sympify(lo)), r.run(sp.sympify(hi)))
+    return _canon_bound(out)
+
+
+def vanishes(expr, var=s, depth=4, ell_first_integral=True):
+    """True if ``expr`` (a function of ``var`` on [0, 1]) is identically zero.
+
+    First ``expand(reduce(expr)) == 0``; failing that, ``expr`` vanishes iff its derivative
+    vanishes and its value at one end (s = 1 or s = 0) does (applied recursively, ``depth``
+    times).  This proves identities that need the first integrals of the ODEs (eq. ellc
+    relation) or rearrangements of nested integrals.  False means "not shown", not "nonzero".
+
+    >>> vanishes(fd(ell, 3, s) + Fc*fd(ell, 1, s) - (s**2 - 1)/2 - Fc*fd(ell, 1, 1))
+    True
+    """
+    e = expand(reduce(expr, ell_first_integral))
+    if e == 0:
+        return True
+    if depth <= 0 or not e.has(var):
+        return False
+    de = sp.diff(e, var)
+    if not vanishes(de, var, depth - 1, ell_first_integral):
+        return False
+    return any(expand(reduce(e.subs(var, pt), ell_first_integral)) == 0 for pt in (1, 0))

@@ -1,0 +1,308 @@
+"""Pseudo-arclength continuation of quasi-steady states in the control parameter lambda = dF/G^2.
+
+By the factorisation of Section 4.2 (A/G, nu/G^2 and sigma/G^2 depend on dF/G^2 only) every
+branch is computed at G = 1 with dF = lambda.  The unknowns are z = (x, lambda), x the three free
+real components of Abar (one imaginary part pinned, see :func:`dynamics.states.newton_system`) and
+nu; a step is an Euler predictor along the unit tangent t followed by Newton's method on
+(F(z) = 0, t . (z - z_pred) = 0).
+
+Special points, located by a secant (regula falsi) search on the arclength of the step where
+their test function changes sign:
+  * fold: t_lambda = d lambda/ds changes sign (lambda extremal along the branch);
+  * branch point: det [[F_x, F_lambda], [t^T]] changes sign (a simple fold does not change it);
+  * Hopf point of steady deflection: a real part of an eigenvalue of the trivial state crosses 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import closed_forms as cf
+from . import ellipse
+from . import states as st
+
+
+@dataclass
+class SpecialPoint:
+    kind: str            # 'fold', 'branch point', 'hopf'
+    lam: float
+    A: np.ndarray
+    nu: float
+
+
+@dataclass
+class Branch:
+    """Points of a branch at G = 1: lambda, Abar (N, 2), nu, eigenvalues (N, 4), stability kind."""
+    name: str
+    lam: np.ndarray
+    A: np.ndarray
+    nu: np.ndarray
+    eigenvalues: np.ndarray
+    goldstone: np.ndarray
+    kind: list
+    special: list = field(default_factory=list)
+
+    def mirrored(self, name):
+        """The branch reflected about the xz plane (A_y -> -A_y; same nu and eigenvalues)."""
+        A = self.A.copy()
+        A[:, 1] *= -1
+        sp = [SpecialPoint(p.kind, p.lam, p.A * np.array([1, -1]), p.nu) for p in self.special]
+        return Branch(name, self.lam, A, self.nu, self.eigenvalues, self.goldstone, self.kind, sp)
+
+    @property
+    def amplitude(self):
+        return np.sqrt(ellipse.norm2(self.A))
+
+    @property
+    def eccentricity(self):
+        return ellipse.eccentricity(self.A)
+
+    @property
+    def angle(self):
+        return ellipse.major_axis_angle(self.A)
+
+
+# ---------------------------------------------------------------------------------------------
+# the predictor-corrector
+# ---------------------------------------------------------------------------------------------
+_COS_MAX_TURN = np.cos(0.15)   # largest accepted turn of the tangent per step (radians)
+_COS_GROW = np.cos(0.05)       # below this turn the step may grow
+
+
+class _System:
+    def __init__(self, c, fix, G):
+        self.c, self.fix, self.G = c, fix, G
+
+    def F(self, z):
+        R, J, FdF = st.newton_system(z[:4], z[4], self.G, self.c, self.fix)
+        return R, np.column_stack([J, FdF])
+
+    def tangent(self, DF, t_ref):
+        try:
+            t = np.linalg.solve(np.vstack([DF, t_ref]), np.array([0, 0, 0, 0, 1.0]))
+            t /= np.linalg.norm(t)
+        except np.linalg.LinAlgError:   # exactly at a branch point: any null vector will do
+            t = np.linalg.svd(DF)[2][-1]
+        return t if t @ t_ref > 0 else -t
+
+    def correct(self, zp, t, tol=1e-14, maxit=12):
+        """Newton on (F(z), t . (z - zp)) = 0 from zp; returns z or None."""
+        z = zp.copy()
+        for _ in range(maxit):
+            R, DF = self.F(z)
+            M = np.vstack([DF, t])
+            rhs = -np.concatenate([R, [t @ (z - zp)]])
+            try:
+                dz = np.linalg.solve(M, rhs)
+            except np.linalg.LinAlgError:
+                return None
+            z = z + dz
+            if np.linalg.norm(dz) <= tol * max(np.linalg.norm(z), 1e-300):
+                return z
+        return None
+
+    def point(self, z_prev, t_prev, h):
+        """Corrected point at arclength step h from (z_prev, t_prev), with its tangent and tests."""
+        z = self.correct(z_prev + h * t_prev, t_prev)
+        if z is None:
+            return None
+        _, DF = self.F(z)
+        t = self.tangent(DF, t_prev)
+        bp = np.linalg.det(np.vstack([DF, t]))
+        return z, t, t[4], bp
+
+
+def _locate(sys, z0, t0, h_hi, test_index, f_lo, f_hi, tol=1e-13):
+    """Regula falsi (Illinois) in h in (0, h_hi) for a sign change of test ``test_index``."""
+    a, b, fa, fb = 0.0, h_hi, f_lo, f_hi
+    side = 0
+    best = None
+    for _ in range(100):
+        h = b - fb * (b - a) / (fb - fa)
+        if not (min(a, b) < h < max(a, b)):
+            h = 0.5 * (a + b)
+        p = sys.point(z0, t0, h)
+        if p is None:
+            return best
+        f = p[2 + test_index]
+        best = p
+        if f * fb > 0:
+            b, fb = h, f
+            if side == -1:
+                fa /= 2
+            side = -1
+        else:
+            a, fa = h, f
+            if side == +1:
+                fb /= 2
+            side = +1
+        if abs(b - a) <= tol * abs(h_hi) or f == 0:
+            break
+    return best
+
+
+def continue_branch(c, A0, nu0, lam0, *, fix, G=1.0, direction=-1, lam_min=-np.inf,
+                    lam_max=np.inf, ds=1e-3, ds_max=None, ds_min=1e-10, n_max=1000,
+                    amp_min=0.0, stop_at_fold=False, name="branch", with_stability=True):
+    """Continue the quasi-steady state (A0, nu0) at lambda0 (Newton-polished first).
+
+    ``direction``: initial sign of d lambda/ds.  Stops when lambda leaves [lam_min, lam_max],
+    |Abar| falls below ``amp_min`` (approach to a Hopf point, where the phase-fixed system is
+    singular), after ``n_max`` points, or at the first fold if ``stop_at_fold``.
+    """
+    ds_max = ds if ds_max is None else ds_max
+    A, nu = st.solve(A0, nu0, lam0, G, c, fix=fix)
+    sys = _System(c, fix, G)
+    z = np.concatenate([st.pack(A, nu, fix), [lam0]])
+    _, DF = sys.F(z)
+    t = sys.tangent(DF, np.array([0, 0, 0, 0, float(direction)]))
+    bp = np.linalg.det(np.vstack([DF, t]))
+    zs, special = [z], []
+    h = ds
+    while len(zs) < n_max:
+        p = sys.point(z, t, h)
+        # reject a step whose tangent turns too far: it may have jumped to another branch
+        if p is None or p[1] @ t < _COS_MAX_TURN:
+            h /= 2
+            if h < ds_min:
+                break
+            continue
+        z1, t1, fold1, bp1 = p
+        Az, _ = st.unpack(z1[:4], fix)
+        if not (lam_min <= z1[4] <= lam_max) or np.sqrt(ellipse.norm2(Az)) < amp_min:
+            break
+        events = []
+        if np.sign(fold1) != np.sign(t[4]):
+            events.append(("fold", 0, t[4], fold1))
+        if np.sign(bp1) != np.sign(bp):
+            events.append(("branch point", 1, bp, bp1))
+        stop = False
+        for kind, k, f0, f1 in events:
+            q = _locate(sys, z, t, h, k, f0, f1)
+            if q is not None:
+                Aq, nuq = st.unpack(q[0][:4], fix)
+                special.append(SpecialPoint(kind, float(q[0][4]), Aq, float(nuq)))
+                if kind == "fold" and stop_at_fold:
+                    zs.append(q[0])
+                    stop = True
+        if stop:
+            break
+        if t1 @ t > _COS_GROW:
+            h = min(h * 1.5, ds_max)
+        z, t, bp = z1, t1, bp1
+        zs.append(z)
+    return _branch_from(c, np.array(zs), fix, G, name, special, with_stability)
+
+
+def _branch_from(c, Z, fix, G, name, special, with_stability=True):
+    A = np.array([st.unpack(z[:4], fix)[0] for z in Z])
+    nu, lam = Z[:, 3], Z[:, 4]
+    ev = np.zeros((len(Z), 4), complex)
+    gold = np.zeros(len(Z), complex)
+    kinds = []
+    if with_stability:
+        for i in range(len(Z)):
+            s = st.stability(A[i], nu[i], lam[i], G, c)
+            ev[i], gold[i] = s.eigenvalues, s.goldstone if s.goldstone is not None else np.nan
+            kinds.append(s.kind)
+    return Branch(name, lam, A, nu, ev, gold, kinds, special)
+
+
+# ---------------------------------------------------------------------------------------------
+# the branches of Section 5
+# ---------------------------------------------------------------------------------------------
+def trivial_branch(c, lam, G=1.0):
+    """Steady deflection A = 0 at the given lambdas, with its eigenvalues (eq. linear about
+    steady deflection) and Hopf points located where a real part crosses zero."""
+    lam = np.asarray(lam, dtype=float)
+    Z = np.zeros((len(lam), 5))
+    Z[:, 4] = lam
+    br = _branch_from(c, Z, 0, G, "steady deflection", [])
+    for block, name in ((slice(0, 2), "longitudinal"), (slice(2, 4), "transverse")):
+        def re_max(x, block=block):
+            L = st.linearisation(np.zeros(2), 0.0, x, G, c)[block, block]
+            return float(np.max(np.linalg.eigvals(L).real))
+        r = np.array([re_max(x) for x in lam])
+        for i in np.nonzero(np.sign(r[1:]) != np.sign(r[:-1]))[0]:
+            x = brentq(re_max, lam[i], lam[i + 1], xtol=1e-20, rtol=1e-15, maxiter=200)
+            br.special.append(SpecialPoint(f"hopf ({name})", x, np.zeros(2, complex), 0.0))
+    return br
+
+
+def beating_branch(c, direction, lam_hi, *, ds=None, n_max=200, G=1.0):
+    """Longitudinal ('x') or transverse ('y') beating from lambda_hi down towards its Hopf point,
+    started from the closed form (eqs. mag nu long / trans); branch points are located (for
+    transverse beating: the birth of elliptical whirling at dF_W)."""
+    B, nu = cf.beating(c, lam_hi, G * G, direction)
+    e = np.array([1, 0] if direction == "x" else [0, 1], complex)
+    fix = 0 if direction == "x" else 1
+    thr = cf.dF_par(c) if direction == "x" else cf.dF_perp(c)
+    _, nu_thr = cf.beating(c, thr, G * G, direction)
+    ds = _chord(lam_hi - thr, B, nu - nu_thr) / n_max if ds is None else ds
+    name = "longitudinal beating" if direction == "x" else "transverse beating"
+    return continue_branch(c, B * e, nu, lam_hi, fix=fix, G=G, direction=-1, ds=ds,
+                           n_max=n_max, amp_min=2e-2 * B, name=name)
+
+
+def _chord(*d):
+    """Step that spreads about n points over a branch of these coordinate extents."""
+    return 1.05 * float(np.sqrt(np.sum(np.square(d))))
+
+
+def elliptical_whirling_branch(c, lam_hi, *, ds=None, n_max=200, G=1.0):
+    """Clockwise elliptical whirling continued from circular whirling (eq. whirling free, the
+    guess) at lambda_hi down to its fold, which is its birth from transverse beating at dF_W."""
+    A0, nu0 = st.circular_guess(c, lam_hi, +1)
+    A0 = np.array([A0[0] * G, A0[1] * G])
+    lw = cf.dF_W(c)
+    Bw, nuw = cf.beating(c, lw, G * G, "y")
+    ds = _chord(lam_hi - lw, abs(A0[0]), abs(A0[1]) - Bw, nu0 - nuw) / n_max if ds is None else ds
+    return continue_branch(c, A0, nu0 * G * G, lam_hi, fix=1, G=G, direction=-1, ds=ds,
+                           n_max=2 * n_max, stop_at_fold=True,
+                           name="clockwise elliptical whirling")
+
+
+def elliptical_whirling_at(c, lam, lam_start=None):
+    """Clockwise elliptical whirling (A, nu) at G = 1, dF = lambda > dF_W: continued from the
+    circular-whirling guess at ``lam_start`` (default max(2 lambda, 4 dF_W)) down to lambda."""
+    lw = cf.dF_W(c)
+    if not lam > lw:
+        raise ValueError(f"elliptical whirling exists for dF/G^2 > dF_W/G^2 = {lw:.6g}, got {lam}")
+    lam_start = max(2 * lam, 4 * lw) if lam_start is None else lam_start
+    A0, nu0 = st.circular_guess(c, lam_start, +1)
+    br = continue_branch(c, A0, nu0, lam_start, fix=1, direction=-1, lam_min=lam,
+                         ds=(lam_start - lam) / 20, n_max=400, stop_at_fold=True,
+                         with_stability=False)
+    # the last point inside the window is the guess for the natural-parameter solve at lambda
+    return st.solve(br.A[-1], br.nu[-1], lam, 1.0, c, fix=1)
+
+
+@dataclass
+class Diagram:
+    """The bifurcation diagram of Fig. 6a at G = 1: branches and their special points."""
+    steady: Branch
+    longitudinal: Branch
+    transverse: Branch
+    whirling_cw: Branch
+    whirling_ccw: Branch
+
+    @property
+    def branches(self):
+        return [self.steady, self.longitudinal, self.transverse, self.whirling_cw,
+                self.whirling_ccw]
+
+    def n_points(self):
+        return sum(len(b.lam) for b in self.branches[:4])
+
+
+def bifurcation_diagram(c, lam_lo, lam_hi, n_points=400):
+    """Steady deflection, longitudinal and transverse beating and elliptical whirling on
+    [lam_lo, lam_hi] with stability, about ``n_points`` points in all (a quarter each)."""
+    n = max(n_points // 4, 8)
+    steady = trivial_branch(c, np.linspace(lam_lo, lam_hi, n))
+    lon = beating_branch(c, "x", lam_hi, n_max=n)
+    tra = beating_branch(c, "y", lam_hi, n_max=n)
+    ew = elliptical_whirling_branch(c, lam_hi, n_max=n)
+    return Diagram(steady, lon, tra, ew, ew.mirrored("counter-clockwise elliptical whirling"))
