@@ -18,6 +18,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <pthread.h>
@@ -39,6 +40,7 @@
 #define SF_MAX_STEPS (-2)    /* step budget exhausted */
 #define SF_STEP_TOO_SMALL (-3)
 #define SF_BAD_INPUT (-4)
+#define SF_NO_MEMORY (-5)   /* the step record could not grow */
 
 /* Options vector (a plain double array keeps the foreign-function interface trivial). */
 #define OPT_H0 0          /* first step; 0: Hairer's HINIT */
@@ -291,20 +293,46 @@ static inline double lc_eta(const double *y, const double *f, double *omega)
     return nd / (nq * *omega);
 }
 
+/* Growable record of accepted steps (malloc'd here, released by the caller with sf_free). */
+typedef struct {
+    double *t, *y;
+    long n, cap;
+} sf_record;
+
+static int record_push(sf_record *rec, double t, const double *y)
+{
+    if (rec->n == rec->cap) {
+        long cap = rec->cap ? 2 * rec->cap : 256;
+        double *nt = realloc(rec->t, sizeof(double) * cap);
+        if (!nt)
+            return 0;
+        rec->t = nt;
+        double *ny = realloc(rec->y, sizeof(double) * N * cap);
+        if (!ny)
+            return 0;
+        rec->y = ny;
+        rec->cap = cap;
+    }
+    rec->t[rec->n] = t;
+    memcpy(rec->y + rec->n * N, y, sizeof(double) * N);
+    rec->n++;
+    return 1;
+}
+
+void sf_free(void *ptr) { free(ptr); }
+
 /*
  * Integrate y' = f(y; p) from t to t_end (forward). On return y holds the last accepted state and
  * *t_out its time. Optional outputs: y_eval (n_eval x N) at sorted times t_eval by the dense output;
- * a record of accepted steps (t_rec, y_rec with room for cap_rec rows; *n_rec counts all accepted
- * points including the initial one, so a caller can tell the record was truncated).
+ * rec, a record of every accepted step (initial point included).
  */
 static int dop853(const double *restrict p, double t, double *restrict y, double t_end,
                   double rtol, double atol, const double *restrict opts,
                   const double *restrict t_eval, long n_eval, double *restrict y_eval,
-                  long *n_eval_done, double *restrict t_rec, double *restrict y_rec, long cap_rec,
-                  long *n_rec, double *t_out, long *restrict counts)
+                  long *n_eval_done, sf_record *rec, double *t_out, long *restrict counts)
 {
     double K[16][N], y1[N], F[7][N];
-    long nfev = 0, nstep = 0, naccept = 0, nreject = 0, ie = 0, nr = 0;
+    long nfev = 0, nstep = 0, naccept = 0, nreject = 0, ie = 0;
     int status = SF_DONE;
 
     const double hmax = opts[OPT_HMAX] > 0 ? opts[OPT_HMAX] : t_end - t;
@@ -328,11 +356,10 @@ static int dop853(const double *restrict p, double t, double *restrict y, double
         status = SF_NONFINITE;
         goto done;
     }
-    if (cap_rec > 0) {
-        t_rec[0] = t;
-        memcpy(y_rec, y, sizeof(double) * N);
+    if (rec && !record_push(rec, t, y)) {
+        status = SF_NO_MEMORY;
+        goto done;
     }
-    nr = 1;
     while (ie < n_eval && t_eval[ie] <= t) {
         memcpy(y_eval + ie * N, y, sizeof(double) * N);
         ie++;
@@ -423,7 +450,7 @@ static int dop853(const double *restrict p, double t, double *restrict y, double
             continue;
         }
         nonfinite_tries = 0;
-        /* err^(1/8) - BETA * 0.2 with Hairer's default BETA = 0: three square roots, not pow() */
+        /* err^expo1 with expo1 = 1/8 - 0.2 BETA; for the default BETA = 0 three square roots, not pow() */
         double fac11 = BETA == 0.0 ? sqrt(sqrt(sqrt(err))) : pow(err, expo1);
         double fac = BETA == 0.0 ? fac11 : fac11 / pow(facold, BETA);
         fac = fmax(facc2, fmin(facc1, fac / SAFE));
@@ -484,11 +511,10 @@ static int dop853(const double *restrict p, double t, double *restrict y, double
                 status = SF_NONFINITE;
                 break;
             }
-            if (nr < cap_rec) {
-                t_rec[nr] = t;
-                memcpy(y_rec + nr * N, y, sizeof(double) * N);
+            if (rec && !record_push(rec, t, y)) {
+                status = SF_NO_MEMORY;
+                break;
             }
-            nr++;
             if (blowup > 0 || decay > 0) {
                 double ny2 = 0;
                 for (i = 0; i < N; i++)
@@ -540,8 +566,6 @@ done:
         *t_out = t;
     if (n_eval_done)
         *n_eval_done = ie;
-    if (n_rec)
-        *n_rec = nr;
     if (counts) {
         counts[CNT_NFEV] = nfev;
         counts[CNT_NSTEP] = nstep;
@@ -588,14 +612,20 @@ void sf_steady_many(long n, const double *abar, const double *nu, const double *
         sf_steady_residual(abar + k * N, nu[k], p + k * pstride, out + k * N);
 }
 
+/* One trajectory. out (length N + 1 + SF_NCNT + 1, doubles): y_final, t_final, the counters and
+ * the number of t_eval points filled, packed so the caller allocates one buffer. */
 int sf_integrate(const double *p, double t0, const double *y0, double t_end, double rtol,
                  double atol, const double *opts, const double *t_eval, long n_eval,
-                 double *y_eval, long *n_eval_done, double *t_rec, double *y_rec, long cap_rec,
-                 long *n_rec, double *y_final, double *t_final, long *counts)
+                 double *y_eval, sf_record *rec, double *out)
 {
-    memcpy(y_final, y0, sizeof(double) * N);
-    return dop853(p, t0, y_final, t_end, rtol, atol, opts, t_eval, n_eval, y_eval, n_eval_done,
-                  t_rec, y_rec, cap_rec, n_rec, t_final, counts);
+    long counts[SF_NCNT], ne = 0;
+    memcpy(out, y0, sizeof(double) * N);
+    int st = dop853(p, t0, out, t_end, rtol, atol, opts, t_eval, n_eval, y_eval, &ne, rec,
+                    out + N, counts);
+    for (int k = 0; k < SF_NCNT; k++)
+        out[N + 1 + k] = (double)counts[k];
+    out[N + 1 + SF_NCNT] = (double)ne;
+    return st;
 }
 
 typedef struct {
@@ -622,8 +652,8 @@ static void *batch_worker(void *arg)
             double *y = job->Y + k * N;
             memcpy(y, job->Y0 + k * N, sizeof(double) * N);
             job->status[k] = dop853(job->P + k * job->pstride, job->t0, y, job->t_end, job->rtol,
-                                    job->atol, job->opts, NULL, 0, NULL, NULL, NULL, NULL, 0,
-                                    NULL, job->T + k, job->counts + k * SF_NCNT);
+                                    job->atol, job->opts, NULL, 0, NULL, NULL, NULL, job->T + k,
+                                    job->counts + k * SF_NCNT);
         }
     }
     return NULL;

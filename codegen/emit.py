@@ -65,7 +65,7 @@ def parse_srepr(text: str) -> sp.Expr:
 
     >>> a, x = sp.symbols("alpha A_x")
     >>> parse_srepr(sp.srepr(a * x**2 + sp.Rational(1, 2) * sp.I * x))
-    alpha*A_x**2 + I*A_x/2
+    A_x**2*alpha + I*A_x/2
     >>> parse_srepr("__import__('os')")
     Traceback (most recent call last):
     ...

@@ -29,7 +29,7 @@ from . import build as _build
 from . import emit as _emit
 
 STATUS = {0: "done", 1: "limit_cycle", 2: "blowup", 3: "decay", -1: "nonfinite",
-          -2: "max_steps", -3: "step_too_small", -4: "bad_input"}
+          -2: "max_steps", -3: "step_too_small", -4: "bad_input", -5: "no_memory"}
 MESSAGES = {
     0: "reached t_end",
     1: "limit cycle reached: the phase invariants are stationary (a quasi-steady state)",
@@ -39,8 +39,15 @@ MESSAGES = {
     -2: "maximum number of steps reached",
     -3: "step size underflow",
     -4: "bad input (rtol <= 0, atol < 0, t_end < t0 or non-finite parameters)",
+    -5: "out of memory for the step record",
 }
 _NOPT = 8
+
+
+class _Record(ctypes.Structure):
+    """sf_record of dop853.c: the accepted steps, malloc'd by the integrator."""
+    _fields_ = [("t", ctypes.POINTER(ctypes.c_double)), ("y", ctypes.POINTER(ctypes.c_double)),
+                ("n", ctypes.c_long), ("cap", ctypes.c_long)]
 
 
 class IntegrationError(RuntimeError):
@@ -162,9 +169,10 @@ class Kernel:
         for name in ("sf_linearisation_many", "sf_steady_many"):
             getattr(lib, name).argtypes = [L, vp, vp, vp, L, vp]
             getattr(lib, name).restype = None
-        lib.sf_integrate.argtypes = [vp, D, vp, D, D, D, vp, vp, L, vp, vp, vp, vp, L, vp, vp, vp,
-                                     vp]
+        lib.sf_integrate.argtypes = [vp, D, vp, D, D, D, vp, vp, L, vp, vp, vp]
         lib.sf_integrate.restype = I
+        lib.sf_free.argtypes = [vp]
+        lib.sf_free.restype = None
         lib.sf_integrate_batch.argtypes = [L, vp, vp, L, D, D, D, D, vp, I, vp, vp, vp, vp]
         lib.sf_integrate_batch.restype = I
         lib.sf_bench_rhs.argtypes = [vp, vp, L]
@@ -270,55 +278,57 @@ class Kernel:
         (|A| < ``decay``); t_eval points after an event are NaN. Error statuses (non-finite state,
         step budget, step underflow) raise IntegrationError unless ``raise_on_error`` is False.
         """
-        self._check_tolerances(rtol, atol)
-        y0 = _f64(y0, "y0")
-        p = _f64(p, "p")
+        if not (rtol > 0 and rtol < np.inf):
+            raise ValueError(f"rtol must be positive, got {rtol}")
+        if not (atol >= 0 and atol < np.inf):
+            raise ValueError(f"atol must be non-negative, got {atol}")
+        y0 = np.ascontiguousarray(y0, dtype=np.float64)
+        p = np.ascontiguousarray(p, dtype=np.float64)
         if y0.shape != (self.dim,):
             raise ValueError(f"y0 must have shape ({self.dim},), got {y0.shape}")
         if p.shape != (self.npar,):
             raise ValueError(f"p must have shape ({self.npar},), got {p.shape}")
-        if not np.all(np.isfinite(p)):
-            raise ValueError("parameters must be finite")
-        if not np.all(np.isfinite(y0)):
-            raise FloatingPointError(f"non-finite initial state y0 = {y0}")
-        if not (np.isfinite(t_end) and t_end >= t0):
+        if not (t_end >= t0 and t_end < np.inf):
             raise ValueError(f"need finite t_end >= t0, got t0 = {t0}, t_end = {t_end}")
         opts = self._options(first_step, max_step, max_steps, limit_cycle_tol,
                              limit_cycle_periods, blowup, decay)
+        dim = self.dim
+        out = np.empty(dim + 6)
         if t_eval is not None:
-            te = _f64(np.atleast_1d(t_eval), "t_eval")
+            te = np.ascontiguousarray(np.atleast_1d(t_eval), dtype=np.float64)
             if te.ndim != 1 or np.any(np.diff(te) < 0) or (te.size and (te[0] < t0
                                                                           or te[-1] > t_end)):
                 raise ValueError("t_eval must be sorted and lie in [t0, t_end]")
-            cap = 0
-        else:
-            te = np.empty(0)
-            cap = 4096
-        while True:
-            ye = np.full((te.size, self.dim), np.nan)
-            trec = np.empty(max(cap, 1))
-            yrec = np.empty((max(cap, 1), self.dim))
-            yfin = np.empty(self.dim)
-            tfin = np.empty(1)
-            ne = np.zeros(1, dtype=np.int64)
-            nr = np.zeros(1, dtype=np.int64)
-            cnt = np.zeros(4, dtype=np.int64)
-            st = self._lib.sf_integrate(_ptr(p), float(t0), _ptr(y0), float(t_end), float(rtol),
-                                        float(atol), _ptr(opts), _ptr(te), te.size, _ptr(ye),
-                                        _ptr(ne), _ptr(trec), _ptr(yrec), cap, _ptr(nr),
-                                        _ptr(yfin), _ptr(tfin), _ptr(cnt))
-            if t_eval is not None or nr[0] <= cap:
-                break
-            cap = int(nr[0])  # the record overflowed: rerun (deterministic) with room for all
-        if t_eval is not None:
+            ye = np.full((te.size, dim), np.nan)
+            st = self._lib.sf_integrate(p.ctypes.data, t0, y0.ctypes.data, t_end, rtol, atol,
+                                        opts.ctypes.data, te.ctypes.data, te.size, ye.ctypes.data,
+                                        None, out.ctypes.data)
             t_out, y_out = te, ye
         else:
-            t_out, y_out = trec[: nr[0]].copy(), yrec[: nr[0]].copy()
-        res = Trajectory(t=t_out, y=y_out, status=int(st), t_final=float(tfin[0]), y_final=yfin,
-                         nfev=int(cnt[0]), nstep=int(cnt[1]), naccept=int(cnt[2]),
-                         nreject=int(cnt[3]))
-        if st < 0 and raise_on_error:
-            raise IntegrationError(f"integration failed: {res.message}; last state {yfin}", res)
+            rec = _Record()
+            st = self._lib.sf_integrate(p.ctypes.data, t0, y0.ctypes.data, t_end, rtol, atol,
+                                        opts.ctypes.data, None, 0, None, ctypes.byref(rec),
+                                        out.ctypes.data)
+            n = rec.n
+            if n:
+                t_out = np.ctypeslib.as_array(rec.t, shape=(n,)).copy()
+                y_out = np.ctypeslib.as_array(rec.y, shape=(n, dim)).copy()
+            else:
+                t_out, y_out = np.empty(0), np.empty((0, dim))
+            self._lib.sf_free(rec.t)
+            self._lib.sf_free(rec.y)
+        res = Trajectory(t=t_out, y=y_out, status=int(st), t_final=float(out[dim]),
+                         y_final=out[:dim], nfev=int(out[dim + 1]), nstep=int(out[dim + 2]),
+                         naccept=int(out[dim + 3]), nreject=int(out[dim + 4]))
+        if st < 0:
+            if st == -4:
+                raise ValueError("bad input: parameters must be finite (and rtol > 0, atol >= 0, "
+                                 "t_end >= t0)")
+            if st == -1 and res.nfev == 0:
+                raise FloatingPointError(f"non-finite initial state y0 = {y0}")
+            if raise_on_error:
+                raise IntegrationError(f"integration failed: {res.message}; last state "
+                                       f"{res.y_final}", res)
         return res
 
     def integrate_batch(self, Y0, P, t_end, rtol=1e-9, atol=1e-12, threads=0, *, t0=0.0,
@@ -363,8 +373,8 @@ class Kernel:
 def to_state(A) -> np.ndarray:
     """Real state (Re A_x, Im A_x, Re A_y, Im A_y) from complex components (A_x, A_y).
 
-    >>> to_state([1 + 2j, -3j])
-    array([ 1.,  2.,  0., -3.])
+    >>> to_state([1 + 2j, 4 - 3j])
+    array([ 1.,  2.,  4., -3.])
     """
     A = np.asarray(A, dtype=complex)
     y = np.empty(A.shape[:-1] + (2 * A.shape[-1],))

@@ -16,9 +16,9 @@ import time
 from pathlib import Path
 
 from . import artifacts
+from .coefficients import MAX_DIGITS
 
 KNOWN = ("Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp")
-MAX_DIGITS = 10000
 INTEGRANDS = artifacts.GENERATED / "integrands.json"
 
 
@@ -161,7 +161,8 @@ def _document(req, result, code):
     }
 
 
-def _print_table(doc, cached_path=None, stream=sys.stdout):
+def _print_table(doc, cached_path=None, stream=None):
+    stream = stream or sys.stdout
     wp = doc["provenance"]["working_precisions"]
     order = [k for k in KNOWN if k in doc["values"]]
     width = max(len(k) for k in order)
@@ -225,9 +226,12 @@ def main(argv=None):
             raise UsageError("a command is required: derive, coefficients or all")
         if args.command == "all":
             _request_check_only(args)
-            rc = _derive([])
+            rc = _derive((["--shear-free"] if args.shear_free else [])
+                         + (["--out", args.out] if args.out else []))
             if rc:
                 return rc
+            if args.integrands is None and args.out:
+                args.integrands = str(Path(args.out) / "integrands.json")
         return coefficients_main(args)
     except UsageError as exc:
         sys.stderr.write(f"error: {exc}\n")

@@ -20,7 +20,6 @@ fields they use, so e.g. gamma alone never builds ell_c, and a shear-free reques
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -36,8 +35,7 @@ __all__ = ["NAMES", "SHEAR_FREE", "Result", "compute", "closed_form_values", "qu
 #: coefficients of eq. (amplitude shear), in print order
 NAMES = ("alpha", "beta", "gamma", "xi_par", "xi_perp")
 SHEAR_FREE = ("alpha", "beta", "gamma")
-PRINT_ORDER = ("Fc", "omega", "Lambda") + NAMES
-MAX_DIGITS = 20000
+MAX_DIGITS = 10000
 
 
 def parse_drag(text):

@@ -29,7 +29,7 @@ from sympy import Add, Derivative, Function, Mul, Rational, S, expand
 from sympy.core.function import AppliedUndef
 
 from . import model
-from .symbols import (E, Fc, T, chi, d_T, d_s, d_tau, delta, ez, g, harmonics, s, tau, vadd,
+from .symbols import (E, Fc, T, chi, d_T, d_s, d_tau, delta, g, harmonics, s, tau, vadd,
                       vscale)
 
 __all__ = ["MAX_ORDER", "Equation", "Condition", "Order", "unknowns", "orders", "order",

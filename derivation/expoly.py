@@ -98,7 +98,7 @@ def _padd(p, q):
 def _pmul(p, q):
     out = [0] * (len(p) + len(q) - 1)
     for i, a in enumerate(p):
-        if a == 0:
+        if not a:
             continue
         for j, b in enumerate(q):
             out[i + j] += a * b
@@ -106,7 +106,7 @@ def _pmul(p, q):
 
 
 def _trim(p):
-    while len(p) > 1 and p[-1] == 0:
+    while len(p) > 1 and not p[-1]:
         p.pop()
     return p
 
@@ -130,7 +130,7 @@ class ExpPoly:
         self.terms = {}
         for key, poly in (terms or {}).items():
             poly = _trim(list(poly))
-            if any(c != 0 for c in poly):
+            if len(poly) > 1 or poly[0]:
                 self.terms[tuple(key)] = poly
 
     # -- construction -------------------------------------------------------------------------
@@ -178,7 +178,7 @@ class ExpPoly:
 
     def scale(self, c):
         """c f for a scalar c."""
-        if c == 0:
+        if not c:
             return ExpPoly(self.basis)
         return ExpPoly(self.basis, {k: [c * a for a in p] for k, p in self.terms.items()})
 
@@ -219,9 +219,11 @@ class ExpPoly:
         for _ in range(order):
             terms = {}
             for key, p in f.terms.items():
-                m = f.basis.value(key) if key != f.basis.zero else 0
                 dp = [(i + 1) * p[i + 1] for i in range(len(p) - 1)] or [0]
-                terms[key] = _padd(dp, [m * c for c in p]) if m != 0 else dp
+                if key != f.basis.zero:
+                    m = f.basis.value(key)
+                    dp = _padd(dp, [m * c for c in p])
+                terms[key] = dp
             f = ExpPoly(f.basis, terms)
         return f
 
@@ -247,7 +249,7 @@ class ExpPoly:
                 q[j] = nxt
             terms[key] = q
             const -= q[0]
-        if const != 0:
+        if const:
             terms[zero] = _padd(terms.get(zero, [0]), [const])
         return ExpPoly(self.basis, terms)
 
@@ -256,7 +258,7 @@ class ExpPoly:
         total = []
         for key, p in self.terms.items():
             for k, c in enumerate(p):
-                if c != 0:
+                if c:
                     total.append(c * moment(self.basis, key, k))
         return mp.fsum(total) if total else mp.mpf(0)
 

@@ -160,7 +160,7 @@ def typed_horizontal_system():
     return (r, t, F, M), eqs, bcs
 
 
-def expansion_horizontal_system(k=3):
+def expansion_horizontal_system(k=3, shear=True):
     """Operator parts of the order-k problem of :mod:`derivation.expansion` for horizontal fields
     in the fundamental harmonic: u_k(s, tau, T) -> u(s) e^{i omega tau}, z components 0.
 
@@ -170,7 +170,7 @@ def expansion_horizontal_system(k=3):
     from . import expansion
     from .symbols import tau
 
-    o = expansion.order(k)
+    o = expansion.order(k, shear)
     mine = dict(zip(("r", "t", "F", "M"), (_vec(n) for n in ("r", "t", "F", "M"))))
     rep = {}
     for name in ("r", "t", "F", "M"):
@@ -190,18 +190,19 @@ def expansion_horizontal_system(k=3):
 
 
 @lru_cache(maxsize=None)
-def horizontal_operator(source: str = "expansion") -> OperatorProblem:
+def horizontal_operator(source: str = "expansion", shear: bool = True) -> OperatorProblem:
     """Eliminate t, F, M from the horizontal O(eps^1/2) system (module docstring).
 
     ``source="expansion"`` takes the operator from :mod:`derivation.expansion` (derived from the
-    model); ``"typed"`` from the system written in this module's docstring.
+    model; ``shear`` selects the expansion with or without the shear terms, the operator being
+    the same); ``"typed"`` from the system written in this module's docstring.
 
     >>> op = horizontal_operator("typed")
     >>> op.coeffs
     {0: I*omega, 2: Fc, 4: 1}
     """
     if source == "expansion":
-        (r, t, F, M), ops, bc_ops = expansion_horizontal_system()
+        (r, t, F, M), ops, bc_ops = expansion_horizontal_system(shear=bool(shear))
     elif source == "typed":
         (r, t, F, M), ops, bc_ops = typed_horizontal_system()
     else:

@@ -31,8 +31,9 @@ from .model import Fields
 from .symbols import (E, Fc, W, Wc, chi, conj, cross, d_s, ell, ex, ez, fd, g, integrate, p,
                       reduce, s, vadd, vanishes, varphi, vscale, w_degree, zero)
 
-__all__ = ["DerivationError", "PARTS", "leading", "first_order_forcing", "first_order",
-           "total", "split_parts", "check_order", "fundamental_forcing", "third_order_forcing"]
+__all__ = ["DerivationError", "PARTS", "FUNDAMENTAL_PARTS", "leading", "first_order_forcing",
+           "first_order", "total", "split_parts", "check_order", "fundamental_forcing",
+           "fundamental_parts", "third_order_forcing"]
 
 #: origins of O(eps) terms (Appendix A.3): whirling self-interaction, shear-whirling,
 #: shear self-interaction, and the tip term from F = Fc + eps chi
@@ -47,10 +48,6 @@ def total(parts):
     """Sum of a dict of ``Fields`` parts."""
     ps = list(parts.values())
     return Fields(*[vadd(*[getattr(x, n) for x in ps]) for n in ("r", "t", "F", "M")])
-
-
-def _fields_map(fn, f):
-    return Fields(*[tuple(fn(x) for x in getattr(f, n)) for n in ("r", "t", "F", "M")])
 
 
 # --- O(eps^1/2) ------------------------------------------------------------------------------
@@ -80,7 +77,7 @@ def _complete_horizontal(o, r, force_from):
         Fprime = _solve_force_derivative(o, Fields(r, t, zero, M), o.equations["b"].forcing)
         tip = tuple(-Fc * x.subs(s, 1) for x in t)
         F = tuple(tip[i] - _int_from(Fprime[i], s, 1) for i in range(3))
-    return Fields(r, t, tuple(reduce(x) for x in F), M)
+    return Fields(r, t, tuple(expand(reduce(x)) for x in F), M)
 
 
 def _int_from(f, lo, hi):
@@ -106,10 +103,14 @@ def _checked_leading(shear):
 
 
 # --- checks ----------------------------------------------------------------------------------
-def check_order(k, sol, lower, shear=True, label=""):
-    """Raise ``DerivationError`` unless ``sol`` solves the O(delta^k) problem given ``lower``."""
+def check_order(k, sol, lower, shear=True, label="", forcing=None):
+    """Raise ``DerivationError`` unless ``sol`` solves the O(delta^k) problem given ``lower``
+    (or, if given, the forcing dict ``forcing`` in the layout of ``expansion.forcing``)."""
     o = expansion.order(k, shear)
-    frc = expansion.forcing(k, lower, shear) if lower else _own_forcing(o)
+    if forcing is not None:
+        frc = forcing
+    else:
+        frc = expansion.forcing(k, lower, shear) if lower else _own_forcing(o)
     here = {k: sol}
     bad = []
     for name, eq in o.equations.items():
@@ -239,9 +240,15 @@ def _first_order(shear):
 @lru_cache(maxsize=None)
 def _checked_first_order(shear):
     sols = _first_order(shear)
-    lower = {1: total(_leading(shear))}
-    # the whole O(eps) solution solves the O(eps) problem (moment balance included)
-    check_order(2, total(sols), lower, shear, label="(all parts)")
+    fr = _first_order_forcing(shear)
+    # each part solves the problem with its own forcing (moment balance and BCs included) ...
+    for part, sol in sols.items():
+        R = fr[part]
+        frc = {"a": R["R1"], "b": R["R2"], "c": R["R3"], "d": R["R4"], "constraint": R["R5"],
+               "F1": R["tip"], "M1": R["M1"], "r0": R["r0"], "t0": R["t0"]}
+        check_order(2, sol, None, shear, label=f"({part})", forcing=frc)
+    # ... and the sum solves the O(eps) problem as the expansion states it
+    check_order(2, total(sols), {1: total(_leading(shear))}, shear, label="(all parts)")
     return True
 
 
@@ -300,6 +307,42 @@ def fundamental_forcing(shear=True):
         out["Delta_f"] = dfs
     else:
         out["Delta_f"] = None
+    return out
+
+
+#: origins of the E^1 forcing at O(eps^3/2) (eq. S terms): slow modulation dW/dT, the
+#: bifurcation parameter chi, cubic whirling WWW, and shear-shear-whirling GGW
+FUNDAMENTAL_PARTS = ("dW", "chi", "WWW", "GGW")
+
+
+def _split_fundamental(expr):
+    from .symbols import dW_x, dW_y
+    out = {k: S.Zero for k in FUNDAMENTAL_PARTS}
+    for term in Add.make_args(expand(expr)):
+        if term == 0:
+            continue
+        gd = sp.degree(term, g) if term.has(g) else 0
+        wd = w_degree(term)
+        if term.has(dW_x, dW_y):
+            key = "dW" if (wd, gd) == (1, 0) and not term.has(chi) else None
+        elif term.has(chi):
+            key = "chi" if (wd, gd) == (1, 0) else None
+        else:
+            key = {(3, 0): "WWW", (1, 2): "GGW"}.get((wd, gd))
+        if key is None:
+            raise DerivationError(f"unexpected O(eps^3/2) fundamental term {term}")
+        out[key] += term
+    return out
+
+
+def fundamental_parts(shear=True):
+    """``fundamental_forcing`` split by origin: {"f2", "f3", "f4", "h": {part: vector}} with
+    parts "dW" (the (I - e_z e_z/2).dr/dT term), "chi", "WWW", "GGW" (eq. S terms)."""
+    f = fundamental_forcing(shear)
+    out = {}
+    for k in ("f2", "f3", "f4", "h"):
+        comps = [_split_fundamental(x) for x in f[k]]
+        out[k] = {part: tuple(cp[part] for cp in comps) for part in FUNDAMENTAL_PARTS}
     return out
 
 

@@ -25,8 +25,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import sympy as sp
-from sympy import (Add, Derivative, Function, I, Integer, Integral, Mul, Pow, S, Subs, Symbol,
-                   Tuple, expand)
+from sympy import Add, Derivative, Function, I, Integral, Mul, S, Subs, Symbol, expand
 from sympy.core.function import AppliedUndef
 
 __all__ = [
@@ -72,8 +71,9 @@ _BOUND_NAMES = [p, q] + [Symbol(f"p{k}", real=True) for k in range(3, 8)]
 
 def register_conjugate_pair(f, fc, bcs=None, ode=None):
     """Make ``conj`` swap the undefined functions ``f`` and ``fc``; optionally teach ``reduce``
-    boundary values ``bcs = {(k, point): value}`` (for ``f``; the conjugate values are derived)
-    and an ODE ``ode(k_minus_4_expr_builder)``: see ``_ODES``.
+    boundary values ``bcs = {(k, point): value}`` of ``f`` (the conjugate's are conj(value)) and
+    ``ode = (rule_f, rule_fc)``, where ``rule(k, x)`` (k >= 4) returns the k-th derivative at x
+    in terms of lower ones (e.g. built from ``fd``).
 
     Used by the secularity stage for the adjoint eigenfunction.
     """

@@ -363,7 +363,7 @@ class Evaluator:
         out = polys[0]
         for p in polys[1:]:
             out = out + p
-        return (v, out + c if c != 0 else out)
+        return (v, out + c if c else out)
 
     def _mul(self, n, *args):
         v, c, polys = None, mp.mpf(1), []
@@ -380,7 +380,7 @@ class Evaluator:
         out = polys[0]
         for p in polys[1:]:
             out = out * p
-        return (v, out.scale(c) if c != 1 else out)
+        return (v, out if c == 1 else out.scale(c))
 
     def _pow(self, n, base, k):
         v, x = self._eval(base)
@@ -421,7 +421,7 @@ class Evaluator:
                 total_c += x
         if total_p is None:
             return (None, total_c)
-        return (v, total_p + total_c if total_c != 0 else total_p)
+        return (v, total_p + total_c if total_c else total_p)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -557,7 +557,7 @@ class T:
         return self._nary("add", o, swap=True)
 
     def __neg__(self):
-        return T(["mul", ["num", "-1"], self.tree])
+        return T(["mul", ["num", "-1"]] + (self.tree[1:] if self.tree[0] == "mul" else [self.tree]))
 
     def __sub__(self, o):
         return self + (-_wrap(o))

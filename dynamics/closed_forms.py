@@ -26,7 +26,8 @@ def _sqrt(x):
         return mp.sqrt(x)
     if type(x).__name__ == "ivmpf":
         return iv.sqrt(x)
-    return np.sqrt(x)
+    with np.errstate(invalid="ignore"):   # NaN below a threshold: the state does not exist
+        return np.sqrt(x)
 
 
 # ---------------------------------------------------------------------------------------------

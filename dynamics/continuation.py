@@ -90,6 +90,7 @@ class _System:
     def correct(self, zp, t, tol=1e-14, maxit=12):
         """Newton on (F(z), t . (z - zp)) = 0 from zp; returns z or None."""
         z = zp.copy()
+        last = np.inf
         for _ in range(maxit):
             R, DF = self.F(z)
             M = np.vstack([DF, t])
@@ -99,8 +100,11 @@ class _System:
             except np.linalg.LinAlgError:
                 return None
             z = z + dz
-            if np.linalg.norm(dz) <= tol * max(np.linalg.norm(z), 1e-300):
+            step, size = np.linalg.norm(dz), max(np.linalg.norm(z), 1e-300)
+            # converged, or stalled at rounding level (near a branch point M is ill-conditioned)
+            if step <= tol * size or (step <= 1e-10 * size and step > last / 4):
                 return z
+            last = step
         return None
 
     def point(self, z_prev, t_prev, h):
@@ -143,14 +147,20 @@ def _locate(sys, z0, t0, h_hi, test_index, f_lo, f_hi, tol=1e-13):
     return best
 
 
+def _amp(z, fix):
+    return float(np.sqrt(ellipse.norm2(st.unpack(z[:4], fix)[0])))
+
+
 def continue_branch(c, A0, nu0, lam0, *, fix, G=1.0, direction=-1, lam_min=-np.inf,
                     lam_max=np.inf, ds=1e-3, ds_max=None, ds_min=1e-10, n_max=1000,
-                    amp_min=0.0, stop_at_fold=False, name="branch", with_stability=True):
+                    amp_min=0.0, ratio_min=0.0, stop_at_fold=False, name="branch",
+                    with_stability=True):
     """Continue the quasi-steady state (A0, nu0) at lambda0 (Newton-polished first).
 
     ``direction``: initial sign of d lambda/ds.  Stops when lambda leaves [lam_min, lam_max],
     |Abar| falls below ``amp_min`` (approach to a Hopf point, where the phase-fixed system is
-    singular), after ``n_max`` points, or at the first fold if ``stop_at_fold``.
+    singular), the smaller component falls below ``ratio_min`` |Abar| (approach to a planar
+    state), after ``n_max`` points, or at the first fold if ``stop_at_fold``.
     """
     ds_max = ds if ds_max is None else ds_max
     A, nu = st.solve(A0, nu0, lam0, G, c, fix=fix)
@@ -163,15 +173,19 @@ def continue_branch(c, A0, nu0, lam0, *, fix, G=1.0, direction=-1, lam_min=-np.i
     h = ds
     while len(zs) < n_max:
         p = sys.point(z, t, h)
-        # reject a step whose tangent turns too far: it may have jumped to another branch
-        if p is None or p[1] @ t < _COS_MAX_TURN:
+        # reject a step whose tangent turns too far or whose corrector moved far from the
+        # predictor (both measure curvature on the scale of the step): it may have jumped to
+        # another branch
+        if (p is None or p[1] @ t < _COS_MAX_TURN or np.linalg.norm(p[0] - z - h * t) > 0.1 * h
+                or abs(_amp(p[0], fix) - _amp(z, fix)) > 0.2 * _amp(z, fix)):
             h /= 2
             if h < ds_min:
                 break
             continue
         z1, t1, fold1, bp1 = p
         Az, _ = st.unpack(z1[:4], fix)
-        if not (lam_min <= z1[4] <= lam_max) or np.sqrt(ellipse.norm2(Az)) < amp_min:
+        nA = np.sqrt(ellipse.norm2(Az))
+        if not (lam_min <= z1[4] <= lam_max) or nA < amp_min or np.min(np.abs(Az)) < ratio_min * nA:
             break
         events = []
         if np.sign(fold1) != np.sign(t[4]):
@@ -251,17 +265,77 @@ def _chord(*d):
     return 1.05 * float(np.sqrt(np.sum(np.square(d))))
 
 
-def elliptical_whirling_branch(c, lam_hi, *, ds=None, n_max=200, G=1.0):
+def _solve_fixed_w(c, w, theta, Ay, nu, lam, G, tol=1e-15, maxit=30):
+    """Elliptical whirling with |A_x| = w prescribed (A_x = w e^(i theta), A_y real), lambda free:
+    Newton in (theta, A_y, nu, lambda).  Regular down to w -> 0, unlike continuation in lambda
+    (the branch ends in a pitchfork on transverse beating, where the lambda-system is singular)."""
+    u = np.array([theta, Ay, nu, lam], dtype=float)
+    for _ in range(maxit):
+        A = np.array([w * np.exp(1j * u[0]), u[1]])
+        R = st.to_real(st.steady_residual(A, u[2], u[3], G, c))
+        L = st.linearisation(A, u[2], u[3], G, c)
+        J = np.empty((4, 4))
+        J[:, 0] = L @ st.to_real(np.array([1j * A[0], 0]))
+        J[:, 1] = L[:, 2]
+        J[:, 2] = st.to_real(-1j * A)
+        J[:, 3] = st.to_real(complex(c.gamma) * A)
+        du = np.linalg.solve(J, -R)
+        u += du
+        if np.linalg.norm(du[1:]) <= tol * np.linalg.norm(u[1:]) and abs(du[0]) <= 1e-13:
+            return u
+    raise st.NoConvergence(f"elliptical whirling with |A_x| = {w:.3g} did not converge")
+
+
+def _birth(c, A, nu, lam, G, n=24):
+    """Follow elliptical whirling from (A, nu, lam) to its birth: |A_x| = w decreasing
+    geometrically to 1e-6 of its start, lambda free; the end point (w -> 0, lambda -> dF_W) by
+    Richardson extrapolation of lambda(w) = lambda_W + c2 w^2 + c4 w^4 + ... from the last points."""
+    A = st.phase_fix(A, 1)
+    w0 = abs(A[0])
+    u = np.array([np.angle(A[0]), A[1].real, nu, lam])
+    pts = []
+    for w in w0 * np.logspace(0, -6, n)[1:]:
+        u = _solve_fixed_w(c, w, *u, G)
+        pts.append((w, u.copy()))
+    (w1, u1), (w2, u2) = pts[-2], pts[-1]
+    r = (w2 / w1) ** 2
+    end = (u2 - r * u1) / (1 - r)            # eliminates the w^2 term (w^4 ~ 1e-24 relative)
+    Z = [np.array([w * np.cos(v[0]), w * np.sin(v[0]), v[1], v[2], v[3]]) for w, v in pts]
+    Z.append(np.array([0.0, 0.0, end[1], end[2], end[3]]))
+    return Z
+
+
+def elliptical_whirling_branch(c, lam_hi, *, ds=None, n_max=200, G=1.0, ratio_stop=2e-2):
     """Clockwise elliptical whirling continued from circular whirling (eq. whirling free, the
-    guess) at lambda_hi down to its fold, which is its birth from transverse beating at dF_W."""
+    guess) at lambda_hi down to its birth from transverse beating at dF_W.
+
+    Pseudo-arclength continuation in lambda runs until |A_x|/|A| < ``ratio_stop``; the rest of
+    the way the longitudinal amplitude |A_x| is the parameter (:func:`_birth`), and the birth
+    point is recorded as the branch's fold (lambda is smallest there)."""
     A0, nu0 = st.circular_guess(c, lam_hi, +1)
     A0 = np.array([A0[0] * G, A0[1] * G])
     lw = cf.dF_W(c)
     Bw, nuw = cf.beating(c, lw, G * G, "y")
     ds = _chord(lam_hi - lw, abs(A0[0]), abs(A0[1]) - Bw, nu0 - nuw) / n_max if ds is None else ds
-    return continue_branch(c, A0, nu0 * G * G, lam_hi, fix=1, G=G, direction=-1, ds=ds,
-                           n_max=2 * n_max, stop_at_fold=True,
-                           name="clockwise elliptical whirling")
+    parts, special, nu_start = [], [], nu0 * G * G
+    for _ in range(50):          # more legs only if n_max points did not reach the ratio stop
+        br = continue_branch(c, A0, nu_start, lam_hi, fix=1, G=G, direction=-1, ds=ds,
+                             n_max=2 * n_max, ratio_min=ratio_stop, stop_at_fold=True,
+                             name="clockwise elliptical whirling", with_stability=False)
+        parts.append(np.array([np.concatenate([st.pack(a, n, 1), [l]])
+                               for a, n, l in zip(br.A, br.nu, br.lam)]))
+        special += br.special
+        if any(p.kind == "fold" for p in br.special):  # pragma: no cover - ratio stop comes first
+            raise RuntimeError("elliptical whirling folded before approaching transverse beating")
+        A0, nu_start, lam_hi = br.A[-1], br.nu[-1], br.lam[-1]
+        if abs(A0[0]) < 1.5 * ratio_stop * np.sqrt(ellipse.norm2(A0)) or len(br.lam) < 2 * n_max:
+            break
+    Z = np.vstack([parts[0]] + [p[1:] for p in parts[1:]])
+    Z = np.vstack([Z, _birth(c, br.A[-1], br.nu[-1], br.lam[-1], G)])
+    zb = Z[-1]
+    Ab, nub = st.unpack(zb[:4], 1)
+    special = special + [SpecialPoint("fold", float(zb[4]), Ab, float(nub))]
+    return _branch_from(c, Z, 1, G, br.name, special)
 
 
 def elliptical_whirling_at(c, lam, lam_start=None):

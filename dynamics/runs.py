@@ -28,15 +28,11 @@ def default_kernel(scene="full"):
 
 
 def _final(result):
-    """Last state of a kernel ``integrate`` result: (t, Y) tuple, object with .t/.y, or array."""
-    y = getattr(result, "y", None)
+    """Last state of a kernel ``integrate`` result (a Trajectory's ``y_final``)."""
+    y = getattr(result, "y_final", None)
     if y is None:
-        y = result[1] if isinstance(result, tuple) else result
-    y = np.asarray(y, dtype=float)
-    if y.ndim == 1:
-        return y
-    # trajectories are stored either as (n_times, 4) or (4, n_times)
-    return y[-1] if y.shape[-1] == 4 else y[:, -1]
+        y = np.asarray(result.y)[-1]
+    return np.asarray(y, dtype=float)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -121,5 +117,7 @@ def sweep(c, A0, dF, G_values, *, kernel=None, t_end=None, rtol=1e-10, atol=1e-1
     t_end = 2000.0 / min(r for r, _ in sc) if t_end is None else t_end
     P = np.array([c.params(dF, G) for G in G_values])
     Y0 = np.tile(st.to_real(np.asarray(A0, dtype=complex)), (len(G_values), 1))
-    Y = np.asarray(kernel.integrate_batch(Y0, P, t_end, rtol, atol * min(a for _, a in sc)))
-    return [classify(st.to_complex(y), dF, G, c, tol=tol) for y, G in zip(Y, G_values)]
+    res = kernel.integrate_batch(Y0, P, t_end, rtol, atol * min(a for _, a in sc))
+    if np.any(res.status < 0):
+        raise RuntimeError(f"integration failed for G = {G_values[res.status < 0]}")
+    return [classify(st.to_complex(y), dF, G, c, tol=tol) for y, G in zip(res.y, G_values)]

@@ -151,10 +151,15 @@ def solve(A0, nu0, dF, G, c, fix=None, tol=1e-15, maxit=50):
     x = pack(A0, nu0, fix)
     for it in range(maxit):
         R, J, _ = newton_system(x, dF, G, c, fix)
-        try:
-            dx = np.linalg.solve(J, -R)
-        except np.linalg.LinAlgError as exc:
-            raise NoConvergence(f"singular Jacobian at dF={dF}, G={G}") from exc
+        if G == 0:
+            # without shear, beating planes form a continuous family (rotation about e_z): the
+            # Jacobian is singular along it, and the least-squares step converges onto the family
+            dx = np.linalg.lstsq(J, -R, rcond=None)[0]
+        else:
+            try:
+                dx = np.linalg.solve(J, -R)
+            except np.linalg.LinAlgError as exc:
+                raise NoConvergence(f"singular Jacobian at dF={dF}, G={G}") from exc
         x = x + dx
         if np.linalg.norm(dx) <= tol * max(np.linalg.norm(x), 1e-300):
             return unpack(x, fix)

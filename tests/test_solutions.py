@@ -12,7 +12,7 @@ import sympy as sp
 from sympy import I, Integral, Rational, S
 
 from derivation import solutions
-from derivation.symbols import (E, Fc, W, W_x, W_y, Wc, Wc_x, Wc_y, c, chi, conj, cross, dW,
+from derivation.symbols import (E, Fc, W, W_x, W_y, Wc, Wc_x, Wc_y, c, chi, conj, cross, d_s, dW,
                                 dW_x, dW_y, dWc_x, dWc_y, dot, ell, ex, ey, ez, fd, g, omega, p,
                                 q, reduce, s, vadd, vanishes, varphi, varphic, vscale, zero)
 
@@ -318,3 +318,42 @@ def test_shear_free_skips_shear():
     ff1 = solutions.fundamental_forcing(shear=True)
     for k in ("f2", "f3", "f4", "h"):
         assert all(sp.expand(a - b) == 0 for a, b in zip(ff0[k], ff1["fbar"][k]))
+
+
+def test_fundamental_parts_partition(ff):
+    parts = solutions.fundamental_parts(shear=True)
+    for k in ("f2", "f3", "f4", "h"):
+        total = vadd(*parts[k].values())
+        assert all(sp.expand(a - b) == 0 for a, b in zip(total, ff[k]))
+    assert_same(parts["f2"]["dW"], vscale(P(), dW))
+    assert_same(parts["f3"]["chi"], vscale(-P(1) * chi, cross(ez, W)))
+    assert_same(parts["h"]["chi"], vscale(-chi * P(1, 1), W))
+    assert all(x == 0 for x in parts["f4"]["chi"] + parts["f4"]["dW"])
+
+
+def test_printed_force_derivatives(sol1):
+    """The intermediate dF_1/ds printed before (F1 GW GG)."""
+    printed = cc(vz(g * E * Wxc * (-I * omega / 2 * Integral(P(1, p) * L(1, p), (p, 0, s))
+                                   - I * omega / 2 * P() * L(1) + half * s * P(1))))
+    assert_same(d_s(sol1["GW"].F), printed)
+    assert_same(d_s(sol1["GG"].F), cc(vz(g**2 / 4 * s * L(1))))
+    # tip values (bcs 1 c) split by part
+    at1 = lambda v: tuple(sp.sympify(x).subs(s, 1) for x in v)
+    assert_same(at1(sol1["GW"].F), cc(vz(g * Fc * Wxc * P(1, 1) * L(1, 1) * E)))
+    assert_same(at1(sol1["GG"].F), cc(vz(g**2 * Fc / 4 * L(1, 1)**2)))
+
+
+def test_ellc_relation_holds():
+    """(ellc relation) follows from (lc problem): proved by ``vanishes`` (derivative + s = 1)."""
+    assert vanishes(L(3) + Fc * L(1) - half * (s**2 - 1) - Fc * L(1, 1))
+    assert not vanishes(L(3) + Fc * L(1) - half * (s**2 + 1) - Fc * L(1, 1))
+
+
+def test_drag_enters_linearly(ff):
+    """c enters f2, f3 at most linearly; the cubic whirling part of f2 is pure drag (vanishes
+    for isotropic drag c = 0), while the shear part keeps the c-free -g z_1 e_x term."""
+    parts = solutions.fundamental_parts(shear=True)
+    for k in ("f2", "f3"):
+        assert all(sp.degree(sp.expand(x), c) <= 1 for x in ff[k])
+    assert all(sp.expand(sp.sympify(x).subs(c, 0)) == 0 for x in parts["f2"]["WWW"])
+    assert any(sp.expand(sp.sympify(x).subs(c, 0)) != 0 for x in parts["f2"]["GGW"])

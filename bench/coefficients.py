@@ -1,0 +1,109 @@
+"""Benchmark of the coefficient stage: writes bench/results/coefficients.md.
+
+* Whole set (Fc, omega, Lambda, alpha, beta, gamma, xi_par, xi_perp) with verification (two
+  working precisions) by the closed form, at 15, 50, 100, 300, 1000, 3000 digits.
+* Cold command-line runs (fresh process, no cache) at 100 and 1000 digits: the targets.
+* Closed form vs mpmath.quad, one evaluation each at the same working precision, where quad
+  finishes in reasonable time (quad is skipped beyond 50 digits), with their agreement.
+"""
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from mpmath import mp
+
+from derivation import coefficients as C
+from derivation.artifacts import atomic_write_text
+from derivation.reference import DOCUMENT
+
+HERE = Path(__file__).resolve().parent
+OUT = HERE / "results" / "coefficients.md"
+NAMES = ["Lambda"] + list(C.NAMES)
+QUAD_TIMEOUT = 600
+
+
+def timed(fn, *a, **k):
+    t = time.perf_counter()
+    out = fn(*a, **k)
+    return out, time.perf_counter() - t
+
+
+def cold_cli(digits):
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "derivation", "coefficients", "--digits", str(digits),
+                        "--integrands", "reference", "--out", tmp], check=True,
+                       capture_output=True, cwd=HERE.parent)
+        return time.perf_counter() - t
+
+
+def quad_in_subprocess(dps):
+    """(seconds, values as strings) of one mpmath.quad evaluation, or None on timeout."""
+    code = (
+        "import time, json; from mpmath import mp; from derivation import coefficients as C; "
+        "from derivation.reference import DOCUMENT; from derivation import linear; "
+        f"mp.dps = {dps}; linear.threshold(); "            # threshold outside the timing
+        "t = time.perf_counter(); "
+        f"v = C.quad_values(DOCUMENT, {NAMES!r}, {dps}); "
+        "dt = time.perf_counter() - t; "
+        f"print(json.dumps([dt, {{k: [mp.nstr(mp.re(x), {dps}), mp.nstr(mp.im(x), {dps})] for k, x in v.items()}}]))"
+    )
+    try:
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           cwd=HERE.parent, timeout=QUAD_TIMEOUT, check=True)
+    except subprocess.TimeoutExpired:
+        return None
+    import json
+    dt, vals = json.loads(r.stdout)
+    with mp.workdps(dps):
+        return dt, {k: mp.mpc(*v) for k, v in vals.items()}
+
+
+def main():
+    lines = ["# Coefficients: closed form vs mpmath.quad", "",
+             "Whole set Fc, omega, Lambda, alpha, beta, gamma, xi_par, xi_perp from the reference "
+             "trees (derivation/reference.py).", "",
+             "## Closed form with verification (two working precisions), in one process", "",
+             "| digits | seconds | working precisions | min verified digits |",
+             "|---:|---:|---|---:|"]
+    C.compute(["gamma"], digits=5)      # the one-off double-precision threshold scan
+    for d in (15, 50, 100, 300, 1000, 3000):
+        r, dt = timed(C.compute, NAMES, d)
+        v = min(x["digits"] for x in r.values.values())
+        lines.append(f"| {d} | {dt:.3f} | {r.working_precisions} | {v} |")
+        print(lines[-1], flush=True)
+    lines += ["", "## Cold command line (fresh process, no cache, includes imports and the "
+              "threshold scan)", "", "| digits | seconds |", "|---:|---:|"]
+    for d in (100, 1000):
+        lines.append(f"| {d} | {cold_cli(d):.3f} |")
+        print(lines[-1], flush=True)
+    lines += ["", "## One evaluation at the same working precision: closed form vs mpmath.quad",
+              "", "mpmath.quad: Gauss-Legendre, nested variable-limit integrals as chained "
+              "cumulative quadratures; ell_c from the printed trigonometric form.", "",
+              "| digits (dps) | closed form s | mpmath.quad s | quad / closed | "
+              "min agreeing digits |", "|---|---:|---:|---:|---:|"]
+    for d in (15, 20, 50):
+        dps = d + 5
+        with mp.workdps(dps):
+            from derivation import linear
+            linear.threshold()
+        closed, tc = timed(C.closed_form_values, DOCUMENT, NAMES, dps)
+        q = quad_in_subprocess(dps)
+        if q is None:
+            lines.append(f"| {d} ({dps}) | {tc:.4f} | > {QUAD_TIMEOUT} (skipped) | | |")
+        else:
+            tq, qv = q
+            with mp.workdps(dps):
+                agree = min(C.agreeing_digits(qv[n], closed[n], dps) for n in NAMES)
+            lines.append(f"| {d} ({dps}) | {tc:.4f} | {tq:.2f} | {tq / tc:.0f} | {agree} |")
+        print(lines[-1], flush=True)
+    lines += ["", "quad is not run beyond 50 digits (its cost grows steeply with precision).", ""]
+    atomic_write_text(OUT, "\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,94 @@
+"""Benchmark of ``python -m derivation derive``: wall time and peak memory (max RSS) of the full
+derivation from scratch, of a cached rerun, and of the shear-free derivation.
+
+Each measurement is a fresh Python process (so no in-memory cache carries over) writing into a
+temporary folder; the process reports its own wall time (from interpreter start to exit of
+``derive.main``) and ``resource.getrusage(RUSAGE_SELF).ru_maxrss``. Writes
+bench/results/derivation.md.
+
+    .venv/bin/python bench/derivation.py [--repeat N]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "bench" / "results" / "derivation.md"
+
+_CHILD = r"""
+import time, sys, json, resource
+t0 = time.perf_counter()
+from derivation import derive
+rc = derive.main(sys.argv[1:])
+dt = time.perf_counter() - t0
+print(json.dumps({"rc": rc, "seconds": dt, "maxrss_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+                  "sympy_imported": "sympy" in sys.modules}))
+"""
+
+
+def measure(args):
+    t0 = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", _CHILD, *args], cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr)
+    rec = json.loads(out.stdout.strip().splitlines()[-1])
+    rec["process_seconds"] = wall
+    rec["stages"] = [ln for ln in out.stderr.splitlines() if "done in" in ln]
+    return rec
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args(argv)
+    runs = {"scratch (full, shear)": [], "cached rerun": [], "scratch (shear-free)": []}
+    stages = {}
+    for _ in range(args.repeat):
+        with tempfile.TemporaryDirectory() as d:
+            rec = measure(["--out", d])
+            runs["scratch (full, shear)"].append(rec)
+            stages["scratch (full, shear)"] = rec["stages"]
+            runs["cached rerun"].append(measure(["--out", d]))
+        with tempfile.TemporaryDirectory() as d:
+            rec = measure(["--shear-free", "--out", d])
+            runs["scratch (shear-free)"].append(rec)
+            stages["scratch (shear-free)"] = rec["stages"]
+
+    def med(xs):
+        return statistics.median(xs)
+
+    lines = ["# Derivation benchmark (`python -m derivation derive`)", "",
+             f"Machine: {platform.machine()}, {platform.python_implementation()} {platform.python_version()}; "
+             f"{args.repeat} repetitions, each a fresh process; median (min-max) shown.", "",
+             "| run | wall time in process [s] | process incl. start-up [s] | peak RSS [MiB] | SymPy imported |",
+             "|---|---|---|---|---|"]
+    for name, recs in runs.items():
+        sec = [r["seconds"] for r in recs]
+        ps = [r["process_seconds"] for r in recs]
+        rss = [r["maxrss_kib"] / 1024 for r in recs]
+        lines.append(f"| {name} | {med(sec):.2f} ({min(sec):.2f}-{max(sec):.2f}) | {med(ps):.2f} | "
+                     f"{med(rss):.0f} ({min(rss):.0f}-{max(rss):.0f}) | {recs[0]['sympy_imported']} |")
+    full = med([r["seconds"] for r in runs["scratch (full, shear)"]])
+    free = med([r["seconds"] for r in runs["scratch (shear-free)"]])
+    cached = med([r["process_seconds"] for r in runs["cached rerun"]])
+    lines += ["", "Targets: scratch < 120 s: %s; cached < 2 s (whole process): %s; shear-free cheaper: %s "
+              "(%.0f%% of the full time)." % ("met" if full < 120 else "MISSED", "met" if cached < 2 else "MISSED",
+                                              "met" if free < full else "MISSED", 100 * free / full), ""]
+    for name, st in stages.items():
+        lines += [f"Stages of the last {name} run:", "", "```"] + st + ["```", ""]
+    RESULTS.parent.mkdir(parents=True, exist_ok=True)
+    RESULTS.write_text("\n".join(lines))
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,52 @@
+"""``python -m codegen emit``: write generated/kernel_<scene>.c from generated/amplitude_equation.json.
+
+Options: ``--equation PATH`` (default generated/amplitude_equation.json), ``--out DIR`` (default
+generated/), ``--scene NAME`` (repeatable; default all of full, shear_free, planar), ``--build``
+(also compile each kernel into the generated/lib cache).
+"""
+import argparse
+import sys
+
+from . import emit as _emit
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line on stderr, exit status 2 (project convention)
+        print(f"codegen: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def main(argv=None):
+    ap = _Parser(prog="python -m codegen", description="amplitude equation -> C kernels")
+    sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
+    e = sub.add_parser("emit", help="write generated/kernel_<scene>.c")
+    e.add_argument("--equation", default=None)
+    e.add_argument("--out", default=None)
+    e.add_argument("--scene", action="append", choices=_emit.SCENES)
+    e.add_argument("--build", action="store_true", help="also compile the kernels")
+    try:
+        args = ap.parse_args(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    scenes = tuple(args.scene or _emit.SCENES)
+    command = "python -m codegen emit" + (f" --equation {args.equation}" if args.equation else "")
+    try:
+        paths = _emit.emit(args.equation, args.out, scenes, command=command)
+    except (FileNotFoundError, _emit.EquationFormatError) as exc:
+        print(f"codegen: {exc}", file=sys.stderr)
+        return 2
+    for p in paths:
+        print(f"wrote {p}")
+    if args.build:
+        from . import build as _build
+        try:
+            for p in paths:
+                print(f"built {_build.build(p.read_text())}")
+        except (_build.CompilerNotFoundError, _build.BuildError) as exc:
+            print(f"codegen: {exc}", file=sys.stderr)
+            return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,6 @@
+"""``python -m dynamics``: see :mod:`dynamics.cli`."""
+import sys
+
+from .cli import main
+
+sys.exit(main())

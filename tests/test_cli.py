@@ -1,0 +1,161 @@
+"""``python -m derivation coefficients``: output, caching, bad input (derivation/cli.py)."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from derivation import cli
+
+ROOT = Path(__file__).resolve().parent.parent
+PY = sys.executable
+
+
+def run(*args, cwd=None):
+    return subprocess.run([PY, "-m", "derivation", *args], capture_output=True, text=True,
+                          cwd=cwd or ROOT, timeout=300)
+
+
+def snapshot(folder):
+    """{relative path: (bytes, mtime_ns)} of every file under folder."""
+    folder = Path(folder)
+    if not folder.exists():
+        return None
+    return {str(p.relative_to(folder)): (p.read_bytes(), p.stat().st_mtime_ns)
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_prints_verified_digits_and_writes_the_contract_json(tmp_path):
+    r = run("coefficients", "--digits", "50", "--integrands", "reference", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    names = [ln.split("=")[0].strip() for ln in lines if "=" in ln]
+    assert names == ["Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp"]
+    assert all("[50 digits verified: dps 60 vs 70]" in ln for ln in lines if "=" in ln)
+    doc = json.loads((tmp_path / "coefficients.json").read_text())
+    assert doc["schema"] == 1
+    assert doc["inputs"]["digits"] == 50 and doc["inputs"]["drag"] == "1/2"
+    assert doc["inputs"]["only"] is None and len(doc["inputs"]["integrands_sha256"]) == 64
+    assert doc["values"]["alpha"]["digits"] == 50
+    assert doc["values"]["alpha"]["re"].startswith("-451.0376539")
+    assert "im" not in doc["values"]["Fc"]
+    prov = doc["provenance"]
+    for key in ("working_precisions", "method", "versions", "seconds", "code_sha256"):
+        assert key in prov
+    assert prov["working_precisions"] == [60, 70]
+    assert set(doc["modes"]) == {"varphi", "ell"}
+
+
+def test_rerun_is_served_from_the_cache(tmp_path, monkeypatch, capsys):
+    args = ["coefficients", "--digits", "25", "--only", "gamma", "--integrands", "reference",
+            "--out", str(tmp_path)]
+    assert cli.main(args) == 0
+    first = (tmp_path / "coefficients.json").read_text()
+    capsys.readouterr()
+    from derivation import coefficients
+
+    def boom(*a, **k):
+        raise AssertionError("recomputed although cached")
+    monkeypatch.setattr(coefficients, "compute", boom)
+    assert cli.main(args) == 0
+    out = capsys.readouterr().out
+    assert "cached" in out and "nothing recomputed" in out
+    assert (tmp_path / "coefficients.json").read_text() == first
+    # a different request is not a cache hit
+    with pytest.raises(AssertionError, match="recomputed"):
+        cli.main(args[:2] + ["26"] + args[3:])
+
+
+def test_subset_writes_only_what_was_asked(tmp_path):
+    r = run("coefficients", "--digits", "20", "--only", "gamma", "--integrands", "reference",
+            "--out", str(tmp_path), "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert set(doc["values"]) == {"Fc", "omega", "gamma"}
+    assert doc["inputs"]["only"] == ["gamma"]
+    assert doc["provenance"]["fields_built"] == ["adjoint", "varphi"]
+    assert "ell" not in doc["modes"]
+
+
+def test_content_is_deterministic_except_provenance(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    for out in (a, b):
+        assert cli.main(["coefficients", "--digits", "30", "--integrands", "reference",
+                         "--shear-free", "--out", str(out)]) == 0
+    da, db = (json.loads((d / "coefficients.json").read_text()) for d in (a, b))
+    da.pop("provenance"), db.pop("provenance")
+    assert da == db
+    assert "xi_par" not in da["values"] and "ell" not in da["modes"]
+
+
+@pytest.mark.parametrize("args, msg", [
+    (["--digits", "-5"], "between 1 and"),
+    (["--digits", "0"], "between 1 and"),
+    (["--digits", "100000000"], "between 1 and"),
+    (["--digits", "ten"], "integer"),
+    (["--digits", "1.5"], "integer"),
+    (["--only", "gamma,delta"], "unknown coefficient"),
+    (["--only", ","], "at least one"),
+    (["--drag", "abc"], "drag"),
+    (["--drag", "1.5"], "drag"),
+    (["--drag", "0.3"], "derived for drag"),
+    (["--shear-free", "--only", "xi_perp"], "excludes"),
+    (["--integrands", "/nonexistent/integrands.json"], "not found"),
+    (["--nonsense"], "unrecognized"),
+])
+def test_bad_input_one_line_exit_2_nothing_written(tmp_path, args, msg):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "coefficients.json").write_text("old\n")
+    before = snapshot(out)
+    r = run("coefficients", "--integrands", "reference", "--out", str(out), *args)
+    assert r.returncode == 2
+    assert r.stdout == ""
+    assert len(r.stderr.strip().splitlines()) == 1 and msg in r.stderr
+    assert snapshot(out) == before
+
+
+def test_bad_integrands_file_is_a_one_line_error(tmp_path):
+    bad = tmp_path / "i.json"
+    bad.write_text(json.dumps({"schema": 1, "coefficients": {"gamma": ["int", ["var", "s"]]}}))
+    r = run("coefficients", "--integrands", str(bad), "--out", str(tmp_path / "out"))
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert "takes 4 argument" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_default_integrands_points_to_derive(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(cli, "INTEGRANDS", tmp_path / "integrands.json")
+    assert cli.main(["coefficients", "--out", str(tmp_path / "out")]) == 2
+    assert "python -m derivation derive" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
+
+
+def test_no_command_and_unknown_command_exit_2():
+    for args in ([], ["frobnicate"]):
+        r = run(*args)
+        assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_coefficient_path_does_not_import_sympy(tmp_path):
+    code = ("import sys; from derivation import cli; "
+            f"rc = cli.main(['coefficients', '--digits', '20', '--integrands', 'reference', '--out', {str(tmp_path)!r}]); "
+            "assert 'sympy' not in sys.modules, 'sympy imported'; sys.exit(rc)")
+    r = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert r.returncode == 0, r.stderr
+
+
+def test_all_derives_then_computes_from_the_derived_integrands(tmp_path):
+    """`all` = derive (writes <out>/integrands.json) + coefficients from it; the derived trees
+    must give the same verified digits as the hand-typed appendix forms."""
+    r = run("all", "--digits", "25", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((tmp_path / "coefficients.json").read_text())
+    assert doc["inputs"]["integrands"] == str(tmp_path / "integrands.json")
+    ref = run("coefficients", "--digits", "25", "--integrands", "reference", "--out", str(tmp_path / "ref"))
+    assert ref.returncode == 0, ref.stderr
+    want = json.loads((tmp_path / "ref" / "coefficients.json").read_text())["values"]
+    for name in ("Fc", "omega", "alpha", "beta", "gamma", "xi_par", "xi_perp"):
+        assert doc["values"][name] == want[name], name

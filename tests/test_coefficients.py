@@ -1,0 +1,156 @@
+"""Coefficients with verified digits (derivation/coefficients.py), driven by the reference trees
+(and by generated/integrands.json when the derivation has produced it)."""
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+from mpmath import mp
+
+from derivation import coefficients as C
+from derivation import reference, trees
+from derivation.artifacts import GENERATED
+
+# The paper's printed values (eq. coefficients and Section 3), reference only.
+PAPER = {
+    "Fc": ("37.695", None), "omega": ("191.26", None),
+    "alpha": ("-451.038", "-327.599"), "beta": ("-517.974", "353.952"),
+    "gamma": ("7.34480", "5.34285"),
+    "xi_par": ("0.0493226", "0.0172294"), "xi_perp": ("0.0181937", "-0.0040939"),
+}
+
+
+def sig(text):
+    """Significant digits of a printed decimal."""
+    return len(text.lstrip("-").replace(".", "").lstrip("0"))
+
+
+@pytest.fixture(scope="module")
+def d15():
+    return C.compute(digits=15)
+
+
+def test_every_printed_digit_of_the_paper_is_reproduced(d15):
+    for name, (re_, im_) in PAPER.items():
+        v = d15.values[name]
+        assert v["digits"] == 15
+        with mp.workdps(30):
+            assert C.format_real(mp.mpf(v["re"]), sig(re_)) == re_, name
+            if im_ is not None:
+                assert C.format_real(mp.mpf(v["im"]), sig(im_)) == im_, name
+
+
+def test_precisions_15_50_200_1000_agree_on_common_digits(d15):
+    runs = {15: d15}
+    for d in (50, 200, 1000):
+        runs[d] = C.compute(digits=d)
+    best = runs[1000].values
+    with mp.workdps(1100):
+        for d, r in runs.items():
+            for name, v in r.values.items():
+                assert v["digits"] == d, (d, name)
+                for part in ("re", "im"):
+                    if part in v:
+                        # each shorter result is the 1000-digit value rounded to its digits
+                        assert C.format_real(mp.mpf(best[name][part]), d) == v[part], (d, name, part)
+
+
+def test_closed_form_and_mpmath_quad_agree_to_18_digits_at_20():
+    """The two routes share only the trees and the modes: exact exponential quadrature against
+    mpmath.quad with ell_c from the printed trigonometric form."""
+    names = ["Lambda"] + list(C.NAMES)
+    closed = C.compute(names, digits=20)
+    quad = C.quad_values(reference.DOCUMENT, names, 24)
+    with mp.workdps(30):
+        for n in ["Fc", "omega"] + names:
+            assert C.agreeing_digits(quad[n], closed.raw[n], 20) >= 18, n
+
+
+def test_quad_route_converges_to_the_closed_form():
+    names = ["gamma", "beta", "xi_perp"]
+    exact = C.closed_form_values(reference.DOCUMENT, names, 50)
+    errs = []
+    for dps in (8, 14, 20):
+        qv = C.quad_values(reference.DOCUMENT, names, dps)
+        with mp.workdps(50):
+            errs.append(max(abs(qv[n] - exact[n]) / abs(exact[n]) for n in names))
+    assert errs[0] > errs[1] > errs[2]
+    assert errs[2] < mp.mpf(10) ** -17
+
+
+def test_subset_builds_only_what_it_needs(monkeypatch):
+    from derivation import deflection
+
+    def no_ell(*a, **k):
+        raise AssertionError("ell_c built for a request that does not use it")
+    monkeypatch.setattr(deflection, "ell_modes", no_ell)
+    r = C.compute(["gamma"], digits=20)
+    assert r.fields == ["adjoint", "varphi"]
+    assert set(r.values) == {"Fc", "omega", "gamma"}
+    assert "ell" not in r.modes
+    sf = C.compute(digits=20, shear_free=True)
+    assert set(sf.values) == {"Fc", "omega", "Lambda", "alpha", "beta", "gamma"}
+    with pytest.raises(ValueError, match="shear"):
+        C.compute(["xi_par"], digits=20, shear_free=True)
+    monkeypatch.undo()
+    full = C.compute(["xi_perp"], digits=20)
+    assert "ell" in full.fields and "ell" in full.modes
+
+
+def test_threshold_only_request_builds_no_fields(monkeypatch):
+    from derivation import linear
+    monkeypatch.setattr(linear, "eigenfunction", lambda *a: (_ for _ in ()).throw(AssertionError))
+    r = C.compute([], digits=30)
+    assert set(r.values) == {"Fc", "omega"} and r.fields == []
+
+
+def test_only_verified_digits_are_written(d15):
+    for name, v in d15.values.items():
+        for part in ("re", "im"):
+            if part in v:
+                assert sig(v[part]) == v["digits"], (name, part)
+    with mp.workdps(40):
+        assert C.agreeing_digits(mp.mpf("1.23456"), mp.mpf("1.23457"), 30) == 5
+        assert C.agreeing_digits(mp.mpc(1, "2.0001"), mp.mpc(1, "2.0002"), 30) == 4
+        assert C.agreeing_digits(mp.mpf(3), mp.mpf(3), 12) == 12
+
+
+def test_drag_symbol_is_substituted_and_reference_is_c_one_half():
+    gamma = reference.DOCUMENT["coefficients"]["gamma"]
+    doc = {"schema": 1, "drag": "c", "shear": False,
+           "coefficients": {"gamma": ["mul", ["sym", "c"], gamma]}}
+    a = C.compute(["gamma"], digits=20, drag="0.3", doc=doc)
+    b = C.compute(["gamma"], digits=20)
+    with mp.workdps(30):
+        assert abs(a.raw["gamma"] - mp.mpf("0.3") * b.raw["gamma"]) < mp.mpf(10) ** -20
+    with pytest.raises(ValueError, match="drag"):
+        C.compute(["gamma"], digits=20, drag="0.3")            # reference trees are c = 1/2
+    assert C.parse_drag("3/10") == Fraction(3, 10)
+    for bad in ("1", "-0.1", "abc"):
+        with pytest.raises(ValueError):
+            C.parse_drag(bad)
+
+
+def test_modes_for_downstream_stages_reconstruct_varphi():
+    r = C.compute(["xi_perp"], digits=20)
+    vp = r.modes["varphi"]
+    tip = sum(complex(*c) * __import__("cmath").exp(complex(*k)) for k, c in zip(vp["roots"], vp["coefs"]))
+    assert abs(tip - 1) < 1e-12                                   # varphi(1) = 1
+    el = r.modes["ell"]
+    ell0 = sum(el["poly"][:1]) + sum(complex(*c) for c in el["coefs"])
+    assert abs(ell0) < 1e-14                                      # ell_c(0) = 0
+
+
+DERIVED = GENERATED / "integrands.json"
+
+
+@pytest.mark.skipif(not DERIVED.exists(), reason="the derivation has not written generated/integrands.json")
+def test_derived_integrands_match_the_hand_typed_appendix():
+    doc = trees.load(DERIVED)
+    # Lambda's sign/normalisation is a convention; the coefficients are not
+    names = [n for n in C.NAMES if n in doc["coefficients"]]
+    drag = Fraction(1, 2)
+    derived = C.closed_form_values(doc, names, 50, drag)
+    ref = C.closed_form_values(reference.DOCUMENT, names, 50)
+    with mp.workdps(50):
+        for n in names:
+            assert C.agreeing_digits(derived[n], ref[n], 40) == 40, n

@@ -1,0 +1,134 @@
+"""``python -m derivation derive``: outputs, caching, determinism, shear-free, bad input."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from derivation import derive, trees
+
+ROOT = Path(__file__).resolve().parents[1]
+PY = sys.executable
+
+
+def _run(code, cwd=ROOT):
+    out = subprocess.run([PY, "-c", code], cwd=cwd, capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    return out
+
+
+def _derive_cli(*args):
+    return subprocess.run([PY, "-m", "derivation", "derive", *args], cwd=ROOT, capture_output=True,
+                          text=True, timeout=600)
+
+
+@pytest.fixture(scope="module")
+def full(tmp_path_factory):
+    out = tmp_path_factory.mktemp("derive_full")
+    r = _derive_cli("--out", str(out))
+    assert r.returncode == 0, r.stderr
+    return out, r
+
+
+def _strip(doc):
+    return {k: v for k, v in doc.items() if k != "provenance"}
+
+
+def test_outputs_exist_and_follow_the_contract(full):
+    out, r = full
+    paths = derive.output_paths(out, True)
+    integ = trees.load(paths["integrands"])
+    assert integ["shear"] is True and integ["drag"] == "c"
+    assert set(integ["coefficients"]) == {"Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp"}
+    amp = json.loads(paths["amplitude"].read_text())
+    assert amp["schema"] == 1 and len(amp["rhs"]) == 2 and amp["inputs_sha256"] == integ["inputs_sha256"]
+    tex = paths["tex"].read_text()
+    assert tex.startswith("% inputs_sha256: " + integ["inputs_sha256"])
+    assert "\\begin{document}" in tex and tex.rstrip().endswith("\\end{document}")
+    # progress lines with timings, one per stage
+    for stage in ("expansion", "solutions", "fundamental forcing", "secularity", "amplitude", "write"):
+        assert any(stage in line and " s" in line for line in r.stderr.splitlines() if "done in" in line), stage
+
+
+def test_cached_rerun_recomputes_nothing_and_imports_no_sympy(full):
+    out, _ = full
+    paths = derive.output_paths(out, True)
+    before = {k: (p.stat().st_mtime_ns, p.read_bytes()) for k, p in paths.items()}
+    code = ("import sys; from derivation import derive; rc = derive.main(['--out', %r]);"
+            "print('SYMPY' if 'sympy' in sys.modules else 'NOSYMPY', rc)" % str(out))
+    r = _run(code)
+    assert r.stdout.split() == ["NOSYMPY", "0"]
+    assert "cached" in r.stderr
+    after = {k: (p.stat().st_mtime_ns, p.read_bytes()) for k, p in paths.items()}
+    assert before == after
+
+
+def test_forced_rerun_gives_identical_bytes_apart_from_provenance(full, tmp_path):
+    out, _ = full
+    r = _derive_cli("--out", str(tmp_path), "--force")
+    assert r.returncode == 0, r.stderr
+    for key in ("integrands", "amplitude"):
+        a = json.loads(derive.output_paths(out, True)[key].read_text())
+        b = json.loads(derive.output_paths(tmp_path, True)[key].read_text())
+        assert _strip(a) == _strip(b)
+    assert derive.output_paths(out, True)["tex"].read_bytes() == derive.output_paths(tmp_path, True)["tex"].read_bytes()
+
+
+def test_stale_key_triggers_recomputation(full, tmp_path):
+    out, _ = full
+    for name in ("integrands.json", "amplitude_equation.json", "derivation.tex"):
+        (tmp_path / name).write_bytes((out / name).read_bytes())
+    doc = json.loads((tmp_path / "integrands.json").read_text())
+    doc["inputs_sha256"] = "0" * 64
+    (tmp_path / "integrands.json").write_text(json.dumps(doc))
+    assert not derive.cached(derive.output_paths(tmp_path, True), derive.inputs_key(True))
+    assert derive.cached(derive.output_paths(out, True), derive.inputs_key(True))
+
+
+def test_shear_free_is_separate_and_derived_without_shear_terms(full):
+    out, _ = full
+    before = (out / "integrands.json").read_bytes()
+    # record which expansions get built: a shear-free run must never build the shear one
+    code = ("import sys; from derivation import expansion, derive\n"
+            "seen = []\norig = expansion._series\n"
+            "def rec(shear):\n    seen.append(shear)\n    return orig(shear)\n"
+            "expansion._series = rec\n"
+            "res = derive.run(shear=False, out_dir=%r, force=True)\n"
+            "from derivation import solutions\n"
+            "parts = sorted(solutions.first_order_forcing(False))\n"
+            "print(seen, parts)\n" % str(out))
+    r = _run(code)
+    assert r.stdout.strip() == "[False] ['WW', 'chi']"
+    paths = derive.output_paths(out, False)
+    doc = trees.load(paths["integrands"])
+    assert doc["shear"] is False
+    assert set(doc["coefficients"]) == {"Lambda", "alpha", "beta", "gamma"}
+    assert '"ell"' not in json.dumps(doc["coefficients"])
+    amp = json.loads(paths["amplitude"].read_text())
+    assert all("xi_" not in rhs and "'G'" not in rhs for rhs in amp["rhs"])
+    assert (out / "integrands.json").read_bytes() == before          # full outputs untouched
+    # the shear-free coefficient trees are those of the full derivation (same alpha, beta, gamma)
+    full_doc = trees.load(out / "integrands.json")
+    from derivation import integrands as IT
+    import sympy as sp
+    for k in ("Lambda", "alpha", "beta", "gamma"):
+        a, b = IT.tree_to_sympy(doc["coefficients"][k]), IT.tree_to_sympy(full_doc["coefficients"][k])
+        assert sp.expand(a - b) == 0, k
+
+
+@pytest.mark.parametrize("args", [["--bogus"], ["--out"], ["--shear-free", "extra"]])
+def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, capsys):
+    before = set(os.listdir(tmp_path))
+    assert derive.main(list(args)) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("derive: error:")
+    assert set(os.listdir(tmp_path)) == before
+
+
+def test_out_that_is_a_file_is_rejected(tmp_path, capsys):
+    f = tmp_path / "file"
+    f.write_text("x")
+    assert derive.main(["--out", str(f)]) == 2
+    assert f.read_text() == "x"

@@ -1,0 +1,90 @@
+"""Initial-value runs of eq. (amplitude shear) with the compiled kernel: the transition sequence
+of Section 5.4 (raising G at fixed dF > 0), classified automatically."""
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from dynamics import closed_forms as cf
+from dynamics import runs
+from dynamics.coefficients import DEFAULT_PATH, from_dict, load
+
+HERE = Path(__file__).resolve().parent
+PAPER = {"values": {
+    "alpha": {"re": "-451.038", "im": "-327.599", "digits": 6},
+    "beta": {"re": "-517.974", "im": "353.952", "digits": 6},
+    "gamma": {"re": "7.34480", "im": "5.34285", "digits": 6},
+    "xi_par": {"re": "0.0493226", "im": "0.0172294", "digits": 6},
+    "xi_perp": {"re": "0.0181937", "im": "-0.0040939", "digits": 5},
+}}
+
+
+@pytest.fixture(scope="module")
+def coeffs():
+    return load() if DEFAULT_PATH.exists() else from_dict(PAPER, "paper")
+
+
+@pytest.fixture(scope="module")
+def kernel(tmp_path_factory):
+    """The compiled kernel: from generated/amplitude_equation.json when it exists, else from the
+    test-side transcription of the equation (tests/fixtures/amplitude_fixture.py)."""
+    from codegen.kernel import Kernel
+    derived = DEFAULT_PATH.parent / "amplitude_equation.json"
+    if derived.exists():
+        return Kernel("full")
+    spec = importlib.util.spec_from_file_location("amplitude_fixture",
+                                                  HERE / "fixtures" / "amplitude_fixture.py")
+    fx = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fx)
+    d = tmp_path_factory.mktemp("eq")
+    fx.write_fixture(d / "amplitude_equation.json")
+    return Kernel("full", equation=d / "amplitude_equation.json", lib_dir=d)
+
+
+def _G_for(c, dF, lam_over_W):
+    """G with dF/G^2 = lam_over_W * dF_W/G^2."""
+    return np.sqrt(dF / (lam_over_W * cf.dF_W(c)))
+
+
+def test_generic_initial_data_transition_sequence(coeffs, kernel):
+    """Fixed dF > 0, raising G: circular whirling (G = 0) -> elliptical whirling -> transverse
+    beating -> steady deflection."""
+    c, dF = coeffs, 1.0
+    lw, lp = cf.dF_W(c), cf.dF_perp(c)
+    _, a0 = runs.scales(c, dF, 0.0)
+    A0 = 0.05 * a0 * np.array([1 + 0.3j, 0.4 - 0.7j])
+    Gs = [0.0, _G_for(c, dF, 3.0), np.sqrt(dF / (0.5 * (lp + lw))), np.sqrt(dF / (0.5 * lp))]
+    expected = ["circular whirling", "elliptical whirling", "transverse beating",
+                "steady deflection"]
+    for G, want in zip(Gs, expected):
+        att, _ = runs.run(c, A0, dF, G, kernel=kernel)
+        assert att.converged, (G, att)
+        assert att.name.endswith(want), (G, att.name, want)
+    # the batch interface gives the same answers
+    names = [a.name for a in runs.sweep(c, A0, dF, Gs, kernel=kernel)]
+    assert all(n.endswith(w) for n, w in zip(names, expected)), names
+
+
+def test_planar_initial_data_longitudinal_beating_then_steady(coeffs, kernel):
+    c, dF = coeffs, 1.0
+    lp = cf.dF_par(c)
+    _, a0 = runs.scales(c, dF, 0.0)
+    A0 = 0.05 * a0 * np.array([1 + 0.3j, 0])
+    for G, want in ((0.0, "longitudinal beating"), (np.sqrt(dF / (2 * lp)), "longitudinal beating"),
+                    (np.sqrt(dF / (0.5 * lp)), "steady deflection")):
+        att, _ = runs.run(c, A0, dF, G, kernel=kernel)
+        assert att.converged and att.name == want, (G, att.name)
+
+
+def test_classify_states(coeffs):
+    from dynamics import states as st
+    c = coeffs
+    for s in st.states_at(c, 0.02, 1.0):
+        att = runs.classify(s.A, 0.02, 1.0, c)
+        assert att.converged and att.name == s.name, (att.name, s.name)
+        assert abs(att.nu - s.nu) < 1e-10 * max(abs(s.nu), 1)
+    A = np.array([1e-3, 2e-3 + 1e-3j])       # not a quasi-steady state
+    assert not runs.classify(A, 0.02, 1.0, c).converged
