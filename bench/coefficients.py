@@ -8,11 +8,20 @@
 """
 from __future__ import annotations
 
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):  # as in derivation/__main__.py
+    os.environ.setdefault(_var, "1")
+
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+# run as `python bench/coefficients.py`, sys.path[0] is bench/, where bench/derivation.py would
+# shadow the derivation package
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
 from mpmath import mp
 
@@ -100,6 +109,13 @@ def main():
             with mp.workdps(dps):
                 agree = min(C.agreeing_digits(qv[n], closed[n], dps) for n in NAMES)
             lines.append(f"| {d} ({dps}) | {tc:.4f} | {tq:.2f} | {tq / tc:.0f} | {agree} |")
+        print(lines[-1], flush=True)
+    lines += ["", "## Whole set with verification by both routes at 15 digits", "",
+              "| route | seconds | working precisions | min verified digits |", "|---|---:|---|---:|"]
+    for route in ("closed", "quad"):
+        r, dt = timed(C.compute, NAMES, 15, route=route)
+        v = min(x["digits"] for x in r.values.values())
+        lines.append(f"| {route} | {dt:.3f} | {r.working_precisions} | {v} |")
         print(lines[-1], flush=True)
     lines += ["", "quad is not run beyond 50 digits (its cost grows steeply with precision).", ""]
     atomic_write_text(OUT, "\n".join(lines))

@@ -29,7 +29,8 @@ t0 = time.perf_counter()
 from derivation import derive
 rc = derive.main(sys.argv[1:])
 dt = time.perf_counter() - t0
-print(json.dumps({"rc": rc, "seconds": dt, "maxrss_kib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
+ru = resource.getrusage(resource.RUSAGE_SELF)
+print(json.dumps({"rc": rc, "seconds": dt, "maxrss_kib": ru.ru_maxrss, "cpu_seconds": ru.ru_utime + ru.ru_stime,
                   "sympy_imported": "sympy" in sys.modules}))
 """
 
@@ -69,20 +70,27 @@ def main(argv=None):
     lines = ["# Derivation benchmark (`python -m derivation derive`)", "",
              f"Machine: {platform.machine()}, {platform.python_implementation()} {platform.python_version()}; "
              f"{args.repeat} repetitions, each a fresh process; median (min-max) shown.", "",
-             "| run | wall time in process [s] | process incl. start-up [s] | peak RSS [MiB] | SymPy imported |",
-             "|---|---|---|---|---|"]
+             "| run | wall time in process [s] | process incl. start-up [s] | CPU time [s] | peak RSS [MiB] | SymPy imported |",
+             "|---|---|---|---|---|---|"]
     for name, recs in runs.items():
         sec = [r["seconds"] for r in recs]
         ps = [r["process_seconds"] for r in recs]
         rss = [r["maxrss_kib"] / 1024 for r in recs]
+        cpu = [r["cpu_seconds"] for r in recs]
         lines.append(f"| {name} | {med(sec):.2f} ({min(sec):.2f}-{max(sec):.2f}) | {med(ps):.2f} | "
+                     f"{med(cpu):.2f} ({min(cpu):.2f}-{max(cpu):.2f}) | "
                      f"{med(rss):.0f} ({min(rss):.0f}-{max(rss):.0f}) | {recs[0]['sympy_imported']} |")
-    full = med([r["seconds"] for r in runs["scratch (full, shear)"]])
-    free = med([r["seconds"] for r in runs["scratch (shear-free)"]])
-    cached = med([r["process_seconds"] for r in runs["cached rerun"]])
-    lines += ["", "Targets: scratch < 120 s: %s; cached < 2 s (whole process): %s; shear-free cheaper: %s "
-              "(%.0f%% of the full time)." % ("met" if full < 120 else "MISSED", "met" if cached < 2 else "MISSED",
-                                              "met" if free < full else "MISSED", 100 * free / full), ""]
+    # worst cases against the targets; the machine is shared, so "cheaper" compares the
+    # least-disturbed (minimum) CPU times
+    worst_full = max(r["seconds"] for r in runs["scratch (full, shear)"])
+    worst_cached = max(r["process_seconds"] for r in runs["cached rerun"])
+    full = min(r["cpu_seconds"] for r in runs["scratch (full, shear)"])
+    free = min(r["cpu_seconds"] for r in runs["scratch (shear-free)"])
+    lines += ["", "Targets: scratch < 120 s (worst %.2f s): %s; cached < 2 s for the whole process (worst %.2f s): %s; "
+              "shear-free cheaper (minimum CPU time %.2f s vs %.2f s, %.0f%%): %s." % (
+                  worst_full, "met" if worst_full < 120 else "MISSED", worst_cached,
+                  "met" if worst_cached < 2 else "MISSED", free, full, 100 * free / full,
+                  "met" if free < full else "MISSED"), ""]
     for name, st in stages.items():
         lines += [f"Stages of the last {name} run:", "", "```"] + st + ["```", ""]
     RESULTS.parent.mkdir(parents=True, exist_ok=True)

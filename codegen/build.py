@@ -22,10 +22,15 @@ MARKER = "/* @@KERNEL@@ -- the generated kernel is inserted here by codegen/buil
 LIB_DIR = artifacts.GENERATED / "lib"
 
 #: -O3 with the host's instruction set; IEEE semantics kept (no -ffast-math: the step-size control
-#: and the exact invariances A_y = 0 and A_y -> -A_y rely on it).
+#: and the exact invariances A_y = 0 and A_y -> -A_y rely on it). Fused multiply-add contraction
+#: is allowed (-ffp-contract=fast; -std=c11 alone would switch it off): it only removes roundings,
+#: keeps sign symmetry (so the reflection stays exact) and cuts the latency of the stage sums,
+#: -15% CPU time per right-hand-side evaluation in the integrator. SLP vectorisation is off because GCC 12 vectorised the integrator differently
+#: in its two inlined copies (single trajectory, batch worker), which made them differ in the last
+#: bit; without it a batch row equals the single run bitwise, at no measured cost in speed.
 CFLAGS = ("-O3", "-march=native", "-std=c11", "-fPIC", "-shared", "-pthread",
-          "-fno-fast-math", "-Wall", "-Wno-unused-function", "-Wno-unused-variable",
-          "-Wno-unused-const-variable")
+          "-fno-fast-math", "-ffp-contract=fast", "-fno-tree-slp-vectorize", "-Wall",
+          "-Wno-unused-function", "-Wno-unused-variable", "-Wno-unused-const-variable")
 
 
 class CompilerNotFoundError(RuntimeError):

@@ -321,6 +321,19 @@ static int record_push(sf_record *rec, double t, const double *y)
 
 void sf_free(void *ptr) { free(ptr); }
 
+/* Copy a record into one caller-owned array (n rows of t, y_0 .. y_{N-1}) and release it. */
+void sf_record_take(sf_record *rec, double *out)
+{
+    for (long k = 0; k < rec->n; k++) {
+        out[k * (N + 1)] = rec->t[k];
+        memcpy(out + k * (N + 1) + 1, rec->y + k * N, sizeof(double) * N);
+    }
+    free(rec->t);
+    free(rec->y);
+    rec->t = rec->y = NULL;
+    rec->n = rec->cap = 0;
+}
+
 /*
  * Integrate y' = f(y; p) from t to t_end (forward). On return y holds the last accepted state and
  * *t_out its time. Optional outputs: y_eval (n_eval x N) at sorted times t_eval by the dense output;
@@ -391,26 +404,29 @@ static int dop853(const double *restrict p, double t, double *restrict y, double
         }
         nstep++;
         int i;
-#define STAGE(s, expr)                                  \
-        for (i = 0; i < N; i++) y1[i] = y[i] + h * (expr); \
-        sf_rhs(y1, p, K[s]);
-        STAGE(1, A1_0 * K[0][i])
-        STAGE(2, A2_0 * K[0][i] + A2_1 * K[1][i])
-        STAGE(3, A3_0 * K[0][i] + A3_2 * K[2][i])
-        STAGE(4, A4_0 * K[0][i] + A4_2 * K[2][i] + A4_3 * K[3][i])
-        STAGE(5, A5_0 * K[0][i] + A5_3 * K[3][i] + A5_4 * K[4][i])
-        STAGE(6, A6_0 * K[0][i] + A6_3 * K[3][i] + A6_4 * K[4][i] + A6_5 * K[5][i])
-        STAGE(7, A7_0 * K[0][i] + A7_3 * K[3][i] + A7_4 * K[4][i] + A7_5 * K[5][i]
-                 + A7_6 * K[6][i])
+/* Stage s: y1 = y + h sum_j A[s][j] K[j]. The newest stage K[s-1] enters last, through one
+ * multiply-add with the precomputed h A[s][s-1], so the sum of the older stages is formed while
+ * f is still being evaluated for K[s-1] (shorter dependency chain; same sum up to rounding). */
+#define STAGE(s, old, a_new)                                                   \
+        {                                                                      \
+            const double ha = h * (a_new);                                     \
+            for (i = 0; i < N; i++)                                            \
+                y1[i] = (y[i] + h * (old)) + ha * K[s - 1][i];                 \
+            sf_rhs(y1, p, K[s]);                                               \
+        }
+        STAGE(1, 0.0, A1_0)
+        STAGE(2, A2_0 * K[0][i], A2_1)
+        STAGE(3, A3_0 * K[0][i], A3_2)
+        STAGE(4, A4_0 * K[0][i] + A4_2 * K[2][i], A4_3)
+        STAGE(5, A5_0 * K[0][i] + A5_3 * K[3][i], A5_4)
+        STAGE(6, A6_0 * K[0][i] + A6_3 * K[3][i] + A6_4 * K[4][i], A6_5)
+        STAGE(7, A7_0 * K[0][i] + A7_3 * K[3][i] + A7_4 * K[4][i] + A7_5 * K[5][i], A7_6)
         STAGE(8, A8_0 * K[0][i] + A8_3 * K[3][i] + A8_4 * K[4][i] + A8_5 * K[5][i]
-                 + A8_6 * K[6][i] + A8_7 * K[7][i])
+                 + A8_6 * K[6][i], A8_7)
         STAGE(9, A9_0 * K[0][i] + A9_3 * K[3][i] + A9_4 * K[4][i] + A9_5 * K[5][i]
-                 + A9_6 * K[6][i] + A9_7 * K[7][i] + A9_8 * K[8][i])
+                 + A9_6 * K[6][i] + A9_7 * K[7][i], A9_8)
         STAGE(10, A10_0 * K[0][i] + A10_3 * K[3][i] + A10_4 * K[4][i] + A10_5 * K[5][i]
-                  + A10_6 * K[6][i] + A10_7 * K[7][i] + A10_8 * K[8][i] + A10_9 * K[9][i])
-        STAGE(11, A11_0 * K[0][i] + A11_3 * K[3][i] + A11_4 * K[4][i] + A11_5 * K[5][i]
-                  + A11_6 * K[6][i] + A11_7 * K[7][i] + A11_8 * K[8][i] + A11_9 * K[9][i]
-                  + A11_10 * K[10][i])
+                 + A10_6 * K[6][i] + A10_7 * K[7][i] + A10_8 * K[8][i], A10_9)
         /* the new solution (order 8): row 12 of A is the weight vector B */
         double ynew[N], dsum[N];
         for (i = 0; i < N; i++) {
@@ -690,20 +706,31 @@ int sf_integrate_batch(long n, const double *Y0, const double *P, long pstride, 
 }
 
 /* Nanoseconds per right-hand-side call, measured over n calls in a dependent chain (each call's
- * input depends on the previous output, as between Runge-Kutta stages), so nothing is hoisted. */
-double sf_bench_rhs(const double *y0, const double *p, long n)
+ * input depends on the previous output, as between Runge-Kutta stages), so nothing is hoisted.
+ * Returns wall-clock ns per call; *cpu_ns receives this thread's CPU time per call (the fairer
+ * number on a machine shared with other jobs). */
+static double ns_between(struct timespec a, struct timespec b)
+{
+    return (b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec);
+}
+
+double sf_bench_rhs(const double *y0, const double *p, long n, double *cpu_ns)
 {
     double y[N], dy[N];
     memcpy(y, y0, sizeof(double) * N);
-    struct timespec a, b;
+    struct timespec a, b, ca, cb;
     clock_gettime(CLOCK_MONOTONIC, &a);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ca);
     for (long k = 0; k < n; k++) {
         sf_rhs(y, p, dy);
         for (int i = 0; i < N; i++)
             y[i] += 1e-300 * dy[i];
     }
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cb);
     clock_gettime(CLOCK_MONOTONIC, &b);
     volatile double sink = y[0];
     (void)sink;
-    return ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / (double)n;
+    if (cpu_ns)
+        *cpu_ns = ns_between(ca, cb) / (double)n;
+    return ns_between(a, b) / (double)n;
 }

@@ -232,6 +232,40 @@ class SceneSystem:
     steady: list          # dim real expressions, eq. amplitude steady (residual)
 
 
+def canonical_form(expr, eq: AmplitudeEquation):
+    """The right-hand side regrouped for cheap evaluation, independent of how it was written:
+    expanded; the terms linear in the amplitude collected by amplitude component (so their
+    coefficients, e.g. gamma dF - xi_par G^2, depend on the parameters only and are hoisted out of
+    the integrator's loop by the compiler); the other terms collected by the complex coefficients
+    with each coefficient's polynomial factored (alpha Ac_x (A_x^2 + A_y^2) + ...). Equality with
+    the input is checked, not assumed.
+    """
+    n = eq.names
+    amps = [n["A_x"], n["A_y"], n["Ac_x"], n["Ac_y"]]
+    cplx = [n[k] for k, c in PARAMETER_LAYOUT if c]
+    e = sp.expand(expr)
+    by_degree = {}
+    for term in sp.Add.make_args(e):
+        d = sp.Poly(term, *amps).total_degree() if term != 0 else 0
+        by_degree.setdefault(d, []).append(term)
+    parts = []
+    for d in sorted(by_degree):
+        group = sp.Add(*by_degree[d])
+        if d == 1:
+            lin = sp.collect(group, amps, evaluate=False)
+            parts += [a * sp.factor(lin[a]) for a in amps if a in lin]
+            if set(lin) - set(amps):
+                raise AssertionError("unexpected linear term")
+        else:
+            groups = sp.collect(group, cplx, evaluate=False)
+            parts += [key * sp.factor(groups[key])
+                      for key in sorted(groups, key=sp.default_sort_key)]
+    out = sp.Add(*parts)
+    if sp.expand(out - e) != 0:
+        raise AssertionError("regrouping changed the right-hand side")
+    return out
+
+
 def _scene_complex_rhs(eq: AmplitudeEquation, scene: str):
     """The complex equations a scene keeps, with the scene's substitutions made."""
     n = eq.names
@@ -252,6 +286,7 @@ def _scene_complex_rhs(eq: AmplitudeEquation, scene: str):
 def build_scene(eq: AmplitudeEquation, scene: str) -> SceneSystem:
     """Lower the complex equation of ``scene`` to real form and derive Jacobian and linearisation."""
     comps, axes = _scene_complex_rhs(eq, scene)
+    comps = [canonical_form(c, eq) for c in comps]
     n = eq.names
     ys, pars = _real_symbols()
     dim = 2 * len(axes)

@@ -18,6 +18,7 @@ beta_r, beta_i, gamma_r, gamma_i, xi_par_r, xi_par_i, xi_perp_r, xi_perp_i, dF, 
 from __future__ import annotations
 
 import ctypes
+import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -151,6 +152,7 @@ class Kernel:
 
     def __init__(self, scene: str = "full", equation=None, lib_dir=None):
         self.scene = scene
+        self._tls = threading.local()
         self.c_source = kernel_source(scene, equation)
         self.library = _build.build(self.c_source, lib_dir)
         lib = ctypes.CDLL(str(self.library))
@@ -173,13 +175,22 @@ class Kernel:
         lib.sf_integrate.restype = I
         lib.sf_free.argtypes = [vp]
         lib.sf_free.restype = None
+        lib.sf_record_take.argtypes = [vp, vp]
+        lib.sf_record_take.restype = None
         lib.sf_integrate_batch.argtypes = [L, vp, vp, L, D, D, D, D, vp, I, vp, vp, vp, vp]
         lib.sf_integrate_batch.restype = I
-        lib.sf_bench_rhs.argtypes = [vp, vp, L]
+        lib.sf_bench_rhs.argtypes = [vp, vp, L, vp]
         lib.sf_bench_rhs.restype = D
 
     def __repr__(self):
         return f"Kernel({self.scene!r}, dim={self.dim}, library={self.library.name})"
+
+    def _workspace(self):
+        ws = getattr(self._tls, "ws", None)
+        if ws is None:
+            arr = np.zeros(self.dim + self.npar + _NOPT + self.dim + 6)
+            ws = self._tls.ws = (arr, arr.ctypes.data)
+        return ws
 
     # -- pointwise evaluation ------------------------------------------------------------------
     def _points(self, y, p, ylen):
@@ -246,9 +257,21 @@ class Kernel:
         return out[0] if single else out
 
     # -- integration ---------------------------------------------------------------------------
+    _OPTION_CACHE: dict = {}
+
+    @classmethod
+    def _options(cls, *key):
+        """The options vector of dop853.c (cached: building it costs more than a short run)."""
+        o = cls._OPTION_CACHE.get(key)
+        if o is None:
+            o = cls._make_options(*key)
+            if len(cls._OPTION_CACHE) < 1024:
+                cls._OPTION_CACHE[key] = o
+        return o
+
     @staticmethod
-    def _options(first_step, max_step, max_steps, limit_cycle_tol, limit_cycle_periods, blowup,
-                 decay):
+    def _make_options(first_step, max_step, max_steps, limit_cycle_tol, limit_cycle_periods,
+                      blowup, decay):
         o = np.zeros(_NOPT)
         o[0] = first_step or 0.0
         o[1] = max_step or 0.0
@@ -259,6 +282,7 @@ class Kernel:
         o[6] = decay or 0.0
         if limit_cycle_tol is not None and not limit_cycle_tol > 0:
             raise ValueError("limit_cycle_tol must be positive (or None to switch the event off)")
+        o.setflags(write=False)
         return o
 
     def _check_tolerances(self, rtol, atol):
@@ -282,41 +306,42 @@ class Kernel:
             raise ValueError(f"rtol must be positive, got {rtol}")
         if not (atol >= 0 and atol < np.inf):
             raise ValueError(f"atol must be non-negative, got {atol}")
-        y0 = np.ascontiguousarray(y0, dtype=np.float64)
-        p = np.ascontiguousarray(p, dtype=np.float64)
-        if y0.shape != (self.dim,):
-            raise ValueError(f"y0 must have shape ({self.dim},), got {y0.shape}")
+        y0 = np.asarray(y0, dtype=np.float64)
+        p = np.asarray(p, dtype=np.float64)
+        dim = self.dim
+        if y0.shape != (dim,):
+            raise ValueError(f"y0 must have shape ({dim},), got {y0.shape}")
         if p.shape != (self.npar,):
             raise ValueError(f"p must have shape ({self.npar},), got {p.shape}")
         if not (t_end >= t0 and t_end < np.inf):
             raise ValueError(f"need finite t_end >= t0, got t0 = {t0}, t_end = {t_end}")
         opts = self._options(first_step, max_step, max_steps, limit_cycle_tol,
                              limit_cycle_periods, blowup, decay)
-        dim = self.dim
-        out = np.empty(dim + 6)
+        # one per-thread workspace with a known address: y0 | p | opts | out (y_final, t_final,
+        # counters, n_eval) -- taking the address of fresh arrays costs more than a short run
+        ws, base = self._workspace()
+        o_p, o_opt = dim, dim + self.npar
+        o_out = o_opt + _NOPT
+        ws[:dim] = y0
+        ws[o_p:o_opt] = p
+        ws[o_opt:o_out] = opts
+        args = (base + 8 * o_p, t0, base, t_end, rtol, atol, base + 8 * o_opt)
         if t_eval is not None:
             te = np.ascontiguousarray(np.atleast_1d(t_eval), dtype=np.float64)
             if te.ndim != 1 or np.any(np.diff(te) < 0) or (te.size and (te[0] < t0
                                                                           or te[-1] > t_end)):
                 raise ValueError("t_eval must be sorted and lie in [t0, t_end]")
             ye = np.full((te.size, dim), np.nan)
-            st = self._lib.sf_integrate(p.ctypes.data, t0, y0.ctypes.data, t_end, rtol, atol,
-                                        opts.ctypes.data, te.ctypes.data, te.size, ye.ctypes.data,
-                                        None, out.ctypes.data)
+            st = self._lib.sf_integrate(*args, te.ctypes.data, te.size, ye.ctypes.data, None,
+                                        base + 8 * o_out)
             t_out, y_out = te, ye
         else:
             rec = _Record()
-            st = self._lib.sf_integrate(p.ctypes.data, t0, y0.ctypes.data, t_end, rtol, atol,
-                                        opts.ctypes.data, None, 0, None, ctypes.byref(rec),
-                                        out.ctypes.data)
-            n = rec.n
-            if n:
-                t_out = np.ctypeslib.as_array(rec.t, shape=(n,)).copy()
-                y_out = np.ctypeslib.as_array(rec.y, shape=(n, dim)).copy()
-            else:
-                t_out, y_out = np.empty(0), np.empty((0, dim))
-            self._lib.sf_free(rec.t)
-            self._lib.sf_free(rec.y)
+            st = self._lib.sf_integrate(*args, None, 0, None, ctypes.byref(rec), base + 8 * o_out)
+            buf = np.empty((rec.n, dim + 1))
+            self._lib.sf_record_take(ctypes.byref(rec), buf.ctypes.data)
+            t_out, y_out = buf[:, 0], buf[:, 1:]
+        out = ws[o_out:o_out + dim + 6].copy()
         res = Trajectory(t=t_out, y=y_out, status=int(st), t_final=float(out[dim]),
                          y_final=out[:dim], nfev=int(out[dim + 1]), nstep=int(out[dim + 2]),
                          naccept=int(out[dim + 3]), nreject=int(out[dim + 4]))
@@ -363,11 +388,14 @@ class Kernel:
         return Batch(y=Y, t=T, status=status.astype(int), nfev=cnt[:, 0], nstep=cnt[:, 1],
                      naccept=cnt[:, 2], nreject=cnt[:, 3], threads=int(used))
 
-    def ns_per_rhs(self, y, p, n=10_000_000):
-        """Wall-clock nanoseconds per right-hand-side call, timed in C over n dependent calls."""
+    def ns_per_rhs(self, y, p, n=10_000_000, cpu=False):
+        """Nanoseconds per right-hand-side call, timed in C over n dependent calls: wall clock,
+        or with ``cpu=True`` the calling thread's CPU time (robust on a shared machine)."""
         y = _f64(y, "y")
         p = _f64(p, "p")
-        return float(self._lib.sf_bench_rhs(_ptr(y), _ptr(p), int(n)))
+        c = np.zeros(1)
+        wall = float(self._lib.sf_bench_rhs(_ptr(y), _ptr(p), int(n), _ptr(c)))
+        return float(c[0]) if cpu else wall
 
 
 def to_state(A) -> np.ndarray:

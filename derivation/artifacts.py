@@ -55,6 +55,8 @@ def atomic_write_bytes(path: Path | str, data: bytes) -> None:
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
+        # mkstemp creates 0600; artefacts are ordinary shared files
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         try:

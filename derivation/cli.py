@@ -77,7 +77,11 @@ def _load_integrands(spec):
         doc = trees.load(path)
     except trees.TreeError as exc:
         raise UsageError(str(exc)) from None
-    return doc, str(path), artifacts.sha256_bytes(path.read_bytes())
+    try:   # recorded relative to the project, so the JSON does not depend on where it lives
+        source = str(path.resolve().relative_to(artifacts.ROOT))
+    except ValueError:
+        source = str(path)
+    return doc, source, artifacts.sha256_bytes(path.read_bytes())
 
 
 def _request(args):

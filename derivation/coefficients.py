@@ -86,55 +86,66 @@ def _base(fields_needed):
 
 
 def _exp_fields(vp, ad, el):
-    """ExpPoly fields on the basis (k1, k2, conj k1, conj k2, i kappa) with exact keys."""
-    k1, k2 = vp.roots[0], vp.roots[2]
-    tol = mp.mpf(10) ** (-mp.dps // 2) * (abs(k1) + abs(k2))
-    if abs(vp.roots[1] + k1) > tol or abs(vp.roots[3] + k2) > tol:
-        raise RuntimeError("varphi roots are not ordered [k1, -k1, k2, -k2]")
+    """ExpPoly fields on the basis (k1, k2, conj k1, conj k2, i kappa) with exact keys.
+
+    Without varphi/adjoint (a tree using only ell_c, or no field at all) the basis is just
+    (i kappa) (or empty-valued (1) when nothing is needed), so constants still evaluate.
+    """
+    out = {}
     kap = mp.im(el.roots[0]) if el is not None else mp.mpf(1)
-    basis = Basis([k1, k2, mp.conj(k1), mp.conj(k2), mp.mpc(0, kap)],
-                  [(2, 1), (3, 1), (0, 1), (1, 1), (4, -1)],
-                  ["k1", "k2", "ck1", "ck2", "ikappa"])
-    u = basis.unit
-    keys = [u(0), u(0, -1), u(1), u(1, -1)]
-    out = {"varphi": ExpPoly.from_modes(basis, keys, vp.coefs)}
-    out["varphi_conj"] = out["varphi"].conj()
-    if ad is not None:
-        for r, kr in zip(ad.roots, (mp.conj(k1), -mp.conj(k1), mp.conj(k2), -mp.conj(k2))):
-            if abs(r - kr) > tol:
-                raise RuntimeError("adjoint roots are not [conj k1, -conj k1, conj k2, -conj k2]")
-        out["adjoint"] = ExpPoly.from_modes(basis, [u(2), u(2, -1), u(3), u(3, -1)], ad.coefs)
-        out["adjoint_conj"] = out["adjoint"].conj()
+    tol = mp.mpf(10) ** (-mp.dps // 2) * (1 + kap)
+    if vp is None:
+        basis = Basis([mp.mpc(0, kap)], [(0, -1)], ["ikappa"])
+        ik = 0
+    else:
+        k1, k2 = vp.roots[0], vp.roots[2]
+        tol = tol * (abs(k1) + abs(k2))
+        if abs(vp.roots[1] + k1) > tol or abs(vp.roots[3] + k2) > tol:
+            raise RuntimeError("varphi roots are not ordered [k1, -k1, k2, -k2]")
+        basis = Basis([k1, k2, mp.conj(k1), mp.conj(k2), mp.mpc(0, kap)],
+                      [(2, 1), (3, 1), (0, 1), (1, 1), (4, -1)],
+                      ["k1", "k2", "ck1", "ck2", "ikappa"])
+        ik = 4
+        u = basis.unit
+        out["varphi"] = ExpPoly.from_modes(basis, [u(0), u(0, -1), u(1), u(1, -1)], vp.coefs)
+        out["varphi_conj"] = out["varphi"].conj()
+        if ad is not None:
+            for r, kr in zip(ad.roots, (mp.conj(k1), -mp.conj(k1), mp.conj(k2), -mp.conj(k2))):
+                if abs(r - kr) > tol:
+                    raise RuntimeError("adjoint roots are not [conj k1, -conj k1, conj k2, -conj k2]")
+            out["adjoint"] = ExpPoly.from_modes(basis, [u(2), u(2, -1), u(3), u(3, -1)], ad.coefs)
+            out["adjoint_conj"] = out["adjoint"].conj()
     if el is not None:
         if abs(el.roots[0] - mp.mpc(0, kap)) > tol or abs(el.roots[1] + mp.mpc(0, kap)) > tol:
             raise RuntimeError("ell roots are not (i kappa, -i kappa)")
-        ell = ExpPoly(basis, {basis.zero: list(el.poly)})
-        out["ell"] = ell + ExpPoly.from_modes(basis, [u(4), u(4, -1)], el.coefs)
+        out["ell"] = (ExpPoly(basis, {basis.zero: list(el.poly)})
+                      + ExpPoly.from_modes(basis, [basis.unit(ik), basis.unit(ik, -1)], el.coefs))
     return basis, out
+
+
+def _symbols(Fc, omega, drag):
+    return {"Fc": Fc, "omega": omega, "c": mp.mpf(drag.numerator) / drag.denominator}
 
 
 def closed_form_values(doc, names, dps, drag=Fraction(1, 2), work=None):
     """{Fc, omega, *names}: values at ``dps`` working digits by exact exponential quadrature.
 
-    ``work`` (a dict, optional) receives what was built: fields, node counts.
+    ``work`` (a dict, optional) receives what was built: fields, node counts, modes.
     """
     with mp.workdps(dps):
-        need = needed_fields(doc, names)
-        Fc, omega, vp, ad, el = _threshold_and_modes(_base(need))
+        need = _base(needed_fields(doc, names))
+        Fc, omega, vp, ad, el = _threshold_and_modes(need)
         out = {"Fc": Fc, "omega": omega}
-        modes = {}
-        if vp is not None:
+        if names:
             basis, fields = _exp_fields(vp, ad, el)
-            ev = T.Evaluator({"Fc": Fc, "omega": omega, "c": mp.mpf(drag.numerator) / drag.denominator},
-                             fields)
+            ev = T.Evaluator(_symbols(Fc, omega, drag), fields, basis)
             for n in names:
                 out[n] = ev.value(doc["coefficients"][n])
             if work is not None:
                 work["nodes"] = dict(ev.work)
-            modes = {"varphi": vp, "adjoint": ad, "ell": el}
         if work is not None:
-            work["fields"] = sorted(_base(need))
-            work["modes"] = modes
+            work["fields"] = sorted(need)
+            work["modes"] = {"varphi": vp, "adjoint": ad, "ell": el}
         return out
 
 
@@ -177,8 +188,7 @@ def quad_values(doc, names, dps, drag=Fraction(1, 2), method="gauss-legendre", w
             fields["adjoint"] = _PointFields(lin.adjoint(th.Fc, th.omega))
         if "ell" in need:
             fields["ell"] = ell_closed_form(th.Fc)
-        pe = T.PointwiseEvaluator({"Fc": th.Fc, "omega": th.omega,
-                                   "c": mp.mpf(drag.numerator) / drag.denominator}, fields, method)
+        pe = T.PointwiseEvaluator(_symbols(th.Fc, th.omega, drag), fields, method)
         out = {"Fc": th.Fc, "omega": th.omega}
         for n in names:
             out[n] = pe.value(doc["coefficients"][n])
@@ -275,6 +285,7 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
     c = parse_drag(drag) if not isinstance(drag, Fraction) else drag
     if doc is None:
         from .reference import DOCUMENT as doc
+    T.validate_document(doc)
     available = list(doc["coefficients"])
     if doc.get("drag", "1/2") != "c" and parse_drag(doc.get("drag", "1/2")) != c:
         raise ValueError(f"the integrands were derived for drag c = {doc['drag']}, not {c}")

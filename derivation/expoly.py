@@ -15,6 +15,8 @@ one ``mp.workdps(...)`` block.
 """
 from __future__ import annotations
 
+import math
+
 from mpmath import mp
 
 __all__ = ["Basis", "ExpPoly", "moment"]
@@ -45,6 +47,7 @@ class Basis:
         self._value = {}
         self._exp = {}
         self._moments = {}
+        self._exp_extra = {}
 
     def unit(self, i, sign=1):
         """The key of the exponent sign * b_i."""
@@ -66,6 +69,14 @@ class Basis:
         if v is None:
             v = mp.exp(self.value(key))
             self._exp[key] = v
+        return v
+
+    def exp_extra(self, key):
+        """e^m at the current (raised) precision, cached per precision."""
+        k = (key, mp.prec)
+        v = self._exp_extra.get(k)
+        if v is None:
+            v = self._exp_extra[k] = mp.exp(self.value(key))
         return v
 
     def conj_key(self, key):
@@ -334,9 +345,11 @@ def moment(basis, key, k):
                 break
         val = total
     else:
-        # The closed form loses ~log2(k!) bits plus (k+1)*log2(1/|m|) (nothing when |m| >= 1).
-        extra = 10 + int(mp.log(mp.factorial(k) + 1, 2))
+        # The closed form's terms k!/m^(j+1) cancel to ~1/(k+1): log2(k!) bits are lost
+        # (|m| >= 1 here), covered by 64 extra bits up to k = 20.
+        extra = 64 if k <= 20 else 10 + int(k * math.log2(k))
         with mp.extraprec(extra):
+            em = basis.exp_extra(key)
             mm = mp.mpc(m)
             q = [0] * (k + 1)
             nxt = 1 / mm
@@ -344,7 +357,7 @@ def moment(basis, key, k):
             for j in range(k - 1, -1, -1):
                 nxt = -(j + 1) * nxt / mm
                 q[j] = nxt
-            val = mp.exp(mm) * mp.fsum(q) - q[0]
+            val = em * mp.fsum(q) - q[0]
         val = +val
     cache[(key, k)] = val
     return val

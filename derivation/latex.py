@@ -16,7 +16,8 @@ import sympy as sp
 from sympy.printing.latex import LatexPrinter
 
 _FIELD_TEX = {"varphi": r"\varphi", "varphic": r"\varphi^{*}", "adjoint": r"\phi",
-              "adjointc": r"\phi^{*}", "ell": r"\ell_c", "psi": r"\psi"}
+              "adjointc": r"\phi^{*}", "ell": r"\ell_c", "psi": r"\psi",
+              "r": "r", "r_x": "r_x", "r_y": "r_y"}
 _SYMBOL_TEX = {"W_x": "W_x", "W_y": "W_y", "Wc_x": "W_x^{*}", "Wc_y": "W_y^{*}",
                "dW_x": r"\frac{dW_x}{dT}", "dW_y": r"\frac{dW_y}{dT}",
                "dWc_x": r"\frac{dW_x^{*}}{dT}", "dWc_y": r"\frac{dW_y^{*}}{dT}",
@@ -114,6 +115,28 @@ def _scalar_block(name, x):
     return "\\begin{align*}\n" + _lines(name, x) + "\n\\end{align*}\n"
 
 
+def _origin_part(expr, origin):
+    """Terms of a fundamental-harmonic component of the given origin (see :func:`document`)."""
+    from .symbols import chi, dW_x, dW_y, g, w_degree
+    out = []
+    for term in sp.Add.make_args(sp.expand(expr)):
+        if term == 0:
+            continue
+        if term.has(dW_x, dW_y):
+            kind = "dT"
+        elif term.has(chi):
+            kind = "chi"
+        elif term.has(g):
+            kind = "GGW"
+        elif w_degree(term) == 3:
+            kind = "WWW"
+        else:
+            raise ValueError(f"fundamental forcing term of unknown origin: {term}")
+        if kind == origin:
+            out.append(term)
+    return sp.Add(*out)
+
+
 def document(record: dict) -> str:
     """The LaTeX document from the derivation record assembled by :mod:`derivation.derive`.
 
@@ -147,12 +170,21 @@ def document(record: dict) -> str:
         for name in ("r", "t", "F", "M"):
             add(_vector_block("\\mathbf{%s}_1^{%s}" % (name, part), getattr(sol, name)))
 
-    add("\\subsection*{$O(\\epsilon^{3/2})$ fundamental harmonics}\n")
-    add("Coefficients of $e^{i\\omega\\tau}$ of the forcing (eqs. fk def, h forcing).\n")
+    add("\\subsection*{$O(\\epsilon^{3/2})$ fundamental harmonics by origin}\n")
+    add("Coefficients of $e^{i\\omega\\tau}$ of the forcing (eqs. fk def, h forcing), split by origin: "
+        "slow-time derivative, $\\chi$ (follower-force increment), $WWW$ (cubic in the whirling), "
+        "$GGW$ (quadratic in the shear).\n")
     fund = record["fundamental"]
-    for k in ("f2", "f3", "f4"):
-        add(_vector_block("f^{(%s)}" % k[1], fund[k]))
-    add(_vector_block("h", fund["h"]))
+    for origin in ("dT", "chi", "WWW", "GGW"):
+        blocks = []
+        for k in ("f2", "f3", "f4", "h"):
+            vec = tuple(_origin_part(x, origin) for x in fund[k])
+            if any(x != 0 for x in vec):
+                lab = {"dT": "T", "chi": "\\chi"}.get(origin, origin)
+                blocks.append(_vector_block(("f^{(%s,%s)}" % (k[1], lab)) if k != "h" else "h^{(%s)}" % lab, vec))
+        if blocks:
+            add("\\paragraph{%s}\n" % {"dT": "$d/dT$", "chi": "$\\chi$"}.get(origin, origin))
+            add("".join(blocks))
 
     ap = record["adjoint"]
     add("\\subsection*{Adjoint problem (Lagrange identity)}\n")
@@ -187,14 +219,16 @@ def document(record: dict) -> str:
             % (tex(integrand), "" if tex(tip).startswith("-") else "+", tex(tip)))
 
     res = record["amplitude"]
+    from .amplitude import alpha, beta, dF, gamma, xi_par, xi_perp
+    from .symbols import chi, g
+    group = lambda e: sp.collect(sp.expand(e), [alpha, beta, gamma, xi_par, xi_perp, chi, g, dF])  # noqa: E731
     add("\\subsection*{Amplitude equation}\n")
-    from .amplitude import dW_x, dW_y  # noqa: F401  (names for the left-hand sides)
     for j, comp in enumerate("xy"):
-        add(_scalar_block("\\frac{dW_%s}{dT}" % comp, res.equation_W[j]))
+        add(_scalar_block("\\frac{dW_%s}{dT}" % comp, group(res.equation_W[j])))
     add("Rescaled with $\\mathbf{A} = \\epsilon^{1/2}\\mathbf{W}$, $t = T/\\epsilon$, "
         "$\\Delta\\mathcal{F} = \\epsilon\\chi$, $\\mathcal{G} = \\epsilon^{1/2} g$:\n")
     for j, comp in enumerate("xy"):
-        add(_scalar_block("\\frac{dA_%s}{dt}" % comp, res.equation_A[j]))
+        add(_scalar_block("\\frac{dA_%s}{dt}" % comp, group(res.equation_A[j])))
 
     add("\\subsection*{Coefficient quadratures}\n")
     labels = {"Lambda": "\\Lambda", "Lambda_alpha": "\\Lambda\\alpha", "Lambda_beta": "\\Lambda\\beta",

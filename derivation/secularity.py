@@ -36,7 +36,7 @@ adjointc = sp.Function("adjointc")
 
 def _adjoint_ode(f, sign):
     """k-th derivative (k >= 4) of phi (sign=1) or phi* (sign=-1) lowered with eq. (adjoint def):
-    phi = -Fc phi + i omega phi, conjugate phi* = -Fc phi*'' - i omega phi*."""
+    phi'''' = -Fc phi'' + i omega phi, conjugate phi*'''' = -Fc phi*'' - i omega phi*."""
     def rule(k, x):
         low = lambda j: reduce(fd(f, j, x))  # noqa: E731  (applies the boundary values too)
         return sp.expand(-Fc * low(k - 2) + sign * sp.I * omega * low(k - 4))
@@ -471,9 +471,10 @@ def phi_correspondence(ap: AdjointProblem | None = None) -> Correspondence:
     bcs = {}
     for k, v in ap.bcs.items():
         bcs[k] = reduce_adjoint(to_phi(sp.expand(k - v)))
-    # Converse: phi*(1) = 0 by construction, (phi*)^(k)(1) = psi^(k-1)(1).
+    # Converse: K(1) = (phi*)^(4)(1) + Fc (phi*)''(1) + i omega phi*(1) with (phi*)^(k) = psi^(k-1)
+    # and phi*(1) = 0 by construction.
     psi = ap.psi
-    K1 = at(psi.diff(s, 3), 1) + Fc * at(psi.diff(s, 1), 1) + I * omega * 0
+    K1 = at(psi.diff(s, 3), 1) + Fc * at(psi.diff(s, 1), 1)
     K1 = sp.expand(K1.xreplace(ap.bcs))
     return Correspondence(ode_residual=ode, bc_residuals=bcs, converse_constant=K1)
 

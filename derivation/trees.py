@@ -288,14 +288,18 @@ class Evaluator:
     '0.5'
     """
 
-    def __init__(self, symbols, fields):
+    def __init__(self, symbols, fields, basis=None):
         self.symbols = symbols
         self.fields = dict(fields)
         self.table = {}
         self.memo = {}
         self.work = {}
         self._derivs = {}
-        basis = next(iter(self.fields.values())).basis if self.fields else None
+        self._partial = {}
+        if basis is None:
+            if not self.fields:
+                raise TreeError("Evaluator needs fields or a basis")
+            basis = next(iter(self.fields.values())).basis
         self.basis = basis
 
     def field(self, name, k):
@@ -371,36 +375,38 @@ class Evaluator:
             av, x = self._eval(a)
             v = self._same_var(v, av)
             if av:
-                polys.append(x)
+                polys.append((a.uid, x))
             else:
                 c = c * x
         if not polys:
             return (None, c)
-        polys.sort(key=len)  # multiply small factors first
-        out = polys[0]
-        for p in polys[1:]:
-            out = out * p
+        # Derived integrands are long sums of products sharing factors (conj(phi)'' varphi' ...):
+        # multiply in a canonical factor order and memoise every partial product, so a shared
+        # leading group is multiplied once for all terms.
+        polys.sort(key=lambda t: t[0])
+        key = (v, polys[0][0])
+        out = polys[0][1]
+        for uid, p in polys[1:]:
+            key = key + (uid,)
+            hit = self._partial.get(key)
+            if hit is None:
+                hit = self._partial[key] = out * p
+            out = hit
         return (v, out if c == 1 else out.scale(c))
 
     def _pow(self, n, base, k):
         v, x = self._eval(base)
-        if v is None:
-            return (None, x ** k)
         return (v, x ** k)
 
     def _conj(self, n, a):
         v, x = self._eval(a)
         return (v, x.conj() if v else mp.conj(x))
 
-    def _limit(self, lim):
-        v, x = self._eval(lim)
-        return v, x
-
     def _int(self, n, body, name, lo, hi):
         bv, f = self._eval(body)
         if bv is None:
             f = ExpPoly.constant(self.basis, f)
-        (lv, lx), (hv, hx) = self._limit(lo), self._limit(hi)
+        (lv, lx), (hv, hx) = self._eval(lo), self._eval(hi)
         if lv is None and hv is None and lx == 0 and hx == 1:
             return (None, f.integral01())
         F = f.antiderivative()

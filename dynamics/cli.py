@@ -22,8 +22,9 @@ from mpmath import mp
 
 from . import coefficients as coef_mod
 
-#: significant digits printed for double-precision results (states, runs): Newton converges to
-#: rounding level and the closed forms agree with it to 1e-12 (tests/test_dynamics.py)
+#: most significant digits printed for double-precision states: Newton converges to rounding
+#: level and the closed forms agree with it to 1e-12 (tests/test_dynamics.py); fewer are printed
+#: where the state is ill-conditioned (dynamics.states.state_digits)
 DOUBLE_DIGITS = 12
 
 
@@ -113,36 +114,93 @@ def cmd_thresholds(args):
     return 0
 
 
-def _rates_fmt(ev, scale):
-    """Growth rates as strings; those within rounding of zero (the Goldstone mode) print as 0."""
-    out = []
-    for z in ev:
-        re = 0.0 if abs(z.real) <= 100 * np.finfo(float).eps * scale else z.real
-        im = 0.0 if abs(z.imag) <= 100 * np.finfo(float).eps * scale else z.imag
-        out.append(_fmt(re) + ("" if im == 0 else f"{'+' if im > 0 else '-'}{_fmt(abs(im))}i"))
-    return out
+def _abs_fmt(x, quantum):
+    """x to the absolute precision ``quantum`` (its significant digits follow from that)."""
+    if abs(x) < quantum:
+        return "0"
+    d = int(np.floor(np.log10(abs(x)))) - int(np.floor(np.log10(quantum))) + 1
+    return _fmt(x, max(d, 1))
+
+
+def _cfmt(z, quantum=None, d=DOUBLE_DIGITS, zero=0.0):
+    """A complex number: with absolute precision ``quantum`` (growth rates: a fixed fraction of
+    the largest), or else with d significant digits per part and parts below ``zero`` as 0."""
+    if quantum is not None:
+        re, im = _abs_fmt(z.real, quantum), _abs_fmt(abs(z.imag), quantum)
+    else:
+        re = "0" if abs(z.real) <= zero else _fmt(z.real, d)
+        im = "0" if abs(z.imag) <= zero else _fmt(abs(z.imag), d)
+    if im == "0":
+        return re
+    return ("" if re == "0" else re) + f"{'+' if z.imag > 0 else '-'}{im}i"
+
+
+def _rounded(obj, d=DOUBLE_DIGITS):
+    """Floats in a JSON-able tree rounded to d significant digits."""
+    if isinstance(obj, float):
+        return float(f"{obj:.{d}g}")
+    if isinstance(obj, list):
+        return [_rounded(x, d) for x in obj]
+    if isinstance(obj, dict):
+        return {k: _rounded(v, d) for k, v in obj.items()}
+    return obj
+
+
+KIND_TEXT = {"stable": "stable", "unstable": "unstable",
+             "planar": "unstable; stable under perturbations parallel to its plane"}
+
+
+def _quanta(s, d):
+    """Rounding levels of a state: parts of A below ZERO_PART max|A| are 0; nu and growth rates
+    are known to 10^-d of the rate scale max(|sigma|, |nu|) (absolute, not relative: a rate
+    near zero, e.g. at a Hopf point or the Goldstone mode, has fewer significant digits)."""
+    from . import states as st
+    za = st.ZERO_PART * float(np.max(np.abs(st.to_real(s.A))))
+    rs = max(float(np.max(np.abs(s.stability.eigenvalues))), abs(s.nu), 1e-300)
+    q = 10.0 ** (int(np.floor(np.log10(rs))) - d + 1)
+    return za, q
+
+
+def _state_doc(s, d):
+    za, q = _quanta(s, d)
+
+    def amp(x):
+        return 0.0 if abs(x) <= za else float(_fmt(x, d))
+
+    def rate(x):
+        return float(_abs_fmt(x, q))
+
+    doc = s.as_dict()
+    doc.update(A=[[amp(z.real), amp(z.imag)] for z in s.A], nu=rate(s.nu),
+               growth_rates=[[rate(z.real), rate(z.imag)] for z in s.stability.eigenvalues],
+               digits=d, rate_precision=q)
+    if doc["goldstone"] is not None:
+        g = s.stability.goldstone
+        doc["goldstone"] = [rate(g.real), rate(g.imag)]
+    return doc
 
 
 def cmd_states(args):
     from . import states as st
     c = _load(args)
     res = st.states_at(c, args.dF, args.G)
+    digits = st.state_digits(c, args.dF, args.G, res, max_digits=DOUBLE_DIGITS)
     if args.json:
-        doc = {"dF": args.dF, "G": args.G, "digits": DOUBLE_DIGITS, "coefficients": c.source,
-               "states": [s.as_dict() for s in res]}
+        doc = {"dF": args.dF, "G": args.G, "coefficients": c.source,
+               "states": [_state_doc(s, digits[s.name]) for s in res]}
         print(json.dumps(doc, indent=1))
         return 0
     print(f"dF = {args.dF:g}, G = {args.G:g}, dF/G^2 = "
-          f"{args.dF / args.G ** 2 if args.G else float('inf'):.6g}   "
-          f"[{DOUBLE_DIGITS} significant digits; double precision]")
+          f"{args.dF / args.G ** 2 if args.G else float('inf'):.6g}   (double precision)")
     for s in res:
-        L = st.linearisation(s.A, s.nu, s.dF, s.G, c)
-        scale = np.linalg.norm(L, 2)
-        A = ", ".join(f"{_fmt(z.real)}{'+' if z.imag >= 0 else '-'}{_fmt(abs(z.imag))}i" for z in s.A)
-        print(f"\n{s.name}: {s.stability.kind}")
-        print(f"  A     = ({A})")
-        print(f"  nu    = {_fmt(s.nu)}")
-        print(f"  sigma = {', '.join(_rates_fmt(s.stability.eigenvalues, scale))}")
+        d = digits[s.name]
+        za, q = _quanta(s, d)
+        print(f"\n{s.name}: {KIND_TEXT[s.stability.kind]}")
+        print(f"  A     = ({', '.join(_cfmt(z, d=d, zero=za) for z in s.A)})"
+              f"   [{d} significant digits]")
+        print(f"  nu    = {_abs_fmt(s.nu, q)}   [to +-{q:.0e}]")
+        print(f"  sigma = {', '.join(_cfmt(z, q) for z in s.stability.eigenvalues)}"
+              f"   [to +-{q:.0e}]")
     return 0
 
 
@@ -161,9 +219,14 @@ def cmd_run(args):
     else:
         _, a0 = runs.scales(c, args.dF, args.G)
         A0 = 0.05 * a0 * np.array([1 + 0.3j, 0 if args.planar else 0.4 - 0.7j])
-    att, t = runs.run(c, A0, args.dF, args.G)
+    try:
+        kernel = runs.default_kernel()
+    except FileNotFoundError as exc:        # no generated amplitude equation yet
+        raise UsageError(str(exc).replace("\n", " ")) from None
+    att, t = runs.run(c, A0, args.dF, args.G, kernel=kernel)
     if args.json:
-        print(json.dumps({"dF": args.dF, "G": args.G, "t": t, **att.as_dict()}, indent=1))
+        print(json.dumps(_rounded({"dF": args.dF, "G": args.G, "t": t, **att.as_dict()}, 6),
+                         indent=1))
     else:
         A = ", ".join(f"{z.real:.6g}{'+' if z.imag >= 0 else '-'}{abs(z.imag):.6g}i" for z in att.A)
         print(f"attractor: {att.name}{'' if att.converged else ' (not converged)'} at t = {t:.4g}")

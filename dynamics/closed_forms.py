@@ -8,6 +8,8 @@ verification error, from which :func:`verified_thresholds` counts the digits of 
 
 Formulas are written with real and imaginary parts spelled out, as the paper prints them, so the
 same code runs on all three number types.
+
+The doctests use a toy coefficient set with round numbers (``_TOY``, not the filament's).
 """
 from __future__ import annotations
 
@@ -18,6 +20,11 @@ import numpy as np
 from mpmath import iv, mp
 
 from .coefficients import COMPLEX_NAMES, Coefficients
+
+
+#: round-number coefficients for the doctests only (the filament's come from coefficients.json)
+_TOY = SimpleNamespace(alpha=-4 - 3j, beta=-5 + 3j, gamma=1 + 0.5j, xi_par=0.3 + 0.1j,
+                       xi_perp=0.1 - 0.05j)
 
 
 def _sqrt(x):
@@ -56,12 +63,20 @@ def interval_set(coeffs: Coefficients):
 # Section 5.1: Hopf thresholds of steady deflection, eq. (thresholds)
 # ---------------------------------------------------------------------------------------------
 def dF_par(c, G2=1):
-    """Longitudinal Hopf threshold, eq. (thresholds a): dF_par = xi_par_r / gamma_r * G^2."""
+    """Longitudinal Hopf threshold, eq. (thresholds a): dF_par = xi_par_r / gamma_r * G^2.
+
+    >>> round(dF_par(_TOY, G2=4), 12)
+    1.2
+    """
     return c.xi_par.real / c.gamma.real * G2
 
 
 def dF_perp(c, G2=1):
-    """Transverse Hopf threshold, eq. (thresholds b): dF_perp = xi_perp_r / gamma_r * G^2."""
+    """Transverse Hopf threshold, eq. (thresholds b): dF_perp = xi_perp_r / gamma_r * G^2.
+
+    >>> round(dF_perp(_TOY), 12)
+    0.1
+    """
     return c.xi_perp.real / c.gamma.real * G2
 
 
@@ -69,6 +84,9 @@ def dF_W(c, G2=1):
     """Secondary threshold of transverse beating, eq. (threshold W):
 
         dF_W = dF_perp + G^2 (alpha_r + beta_r) / (2 gamma_r) |xi_par - xi_perp|^2 / Re[conj(alpha)(xi_par - xi_perp)].
+
+    >>> round(dF_W(_TOY), 12)     # 0.1 + (-9/2) (0.0625 / -1.25)
+    0.325
     """
     dr = c.xi_par.real - c.xi_perp.real
     di = c.xi_par.imag - c.xi_perp.imag
@@ -87,6 +105,10 @@ def beating(c, dF, G2=1, direction="x"):
         nu  = (gamma_i - k gamma_r) dF + k gamma_r dF_thr - xi_i G^2,   k = (alpha_i + beta_i)/(alpha_r + beta_r),
 
     with (xi, dF_thr) = (xi_par, dF_par) or (xi_perp, dF_perp).  Exists for dF > dF_thr.
+
+    >>> B, nu = beating(_TOY, 1.2, direction="y")       # B^2 = (1.2 - 0.1)/9
+    >>> print(round(float(B ** 2), 12), round(float(nu), 12))
+    0.122222222222 0.65
     """
     xi, thr = {"x": (c.xi_par, dF_par(c, G2)), "y": (c.xi_perp, dF_perp(c, G2))}[direction]
     sr = c.alpha.real + c.beta.real
@@ -98,7 +120,11 @@ def beating(c, dF, G2=1, direction="x"):
 
 def free_beating(c, dF):
     """Shear-free beating, eq. (beating free): |A| = sqrt(gamma_r dF / (-(alpha_r + beta_r))),
-    nu = dF (gamma_i - gamma_r (alpha_i + beta_i)/(alpha_r + beta_r)); any beating plane."""
+    nu = dF (gamma_i - gamma_r (alpha_i + beta_i)/(alpha_r + beta_r)); any beating plane.
+
+    >>> print([round(float(x), 12) for x in free_beating(_TOY, 0.9)])
+    [0.316227766017, 0.45]
+    """
     sr = c.alpha.real + c.beta.real
     B = _sqrt(c.gamma.real * dF / (-sr))
     nu = dF * (c.gamma.imag - c.gamma.real * (c.alpha.imag + c.beta.imag) / sr)
@@ -107,7 +133,11 @@ def free_beating(c, dF):
 
 def free_whirling(c, dF):
     """Shear-free circular whirling, eq. (whirling free): A = b e^(i theta)(e_x +- i e_y) with
-    b = sqrt(gamma_r dF / (-2 beta_r)), nu = dF (gamma_i - gamma_r beta_i / beta_r)."""
+    b = sqrt(gamma_r dF / (-2 beta_r)), nu = dF (gamma_i - gamma_r beta_i / beta_r).
+
+    >>> print([round(float(x), 12) for x in free_whirling(_TOY, 1.0)])
+    [0.316227766017, 1.1]
+    """
     b = _sqrt(c.gamma.real * dF / (-2 * c.beta.real))
     nu = dF * (c.gamma.imag - c.gamma.real * c.beta.imag / c.beta.real)
     return b, nu
@@ -127,6 +157,9 @@ def out_of_plane_quadratic(c, dF, G2=1, direction="x"):
         p = 2(alpha_r B^2 - kappa_r),  q = |kappa|^2 - 2 B^2 (alpha_r kappa_r + alpha_i kappa_i);
     transverse beating ('y'), eq. (quadratic ax trans): kappa -> -kappa,
     with kappa = (xi_par - xi_perp) G^2 and B = B_par or B_perp.
+
+    >>> print([round(float(x), 12) for x in out_of_plane_quadratic(_TOY, 1.2, direction="y")])
+    [-0.577777777778, -0.243055555556]
     """
     B, _ = beating(c, dF, G2, direction)
     kr, ki = _kappa(c, G2)

@@ -242,7 +242,28 @@ def trivial_branch(c, lam, G=1.0):
         for i in np.nonzero(np.sign(r[1:]) != np.sign(r[:-1]))[0]:
             x = brentq(re_max, lam[i], lam[i + 1], xtol=1e-20, rtol=1e-15, maxiter=200)
             br.special.append(SpecialPoint(f"hopf ({name})", x, np.zeros(2, complex), 0.0))
+    if br.special:
+        # the Hopf points join the samples, so that stability changes exactly there
+        grid = np.unique(np.concatenate([lam, [p.lam for p in br.special]]))
+        Z = np.zeros((len(grid), 5))
+        Z[:, 4] = grid
+        br = _branch_from(c, Z, 0, G, br.name, br.special)
     return br
+
+
+def _with_special_points(c, br, fix, G, kinds=("branch point",)):
+    """The branch with its special points of the given kinds inserted among the samples (in
+    arclength order, by nearest sample), so that stability changes exactly there."""
+    pts = [p for p in br.special if p.kind in kinds]
+    if not pts:
+        return br
+    Z = [np.concatenate([st.pack(a, n, fix), [l]]) for a, n, l in zip(br.A, br.nu, br.lam)]
+    for p in pts:
+        i = int(np.argmin(np.abs(br.lam - p.lam)))
+        # insert on the side of sample i where the special point lies along the branch
+        j = i + 1 if (i + 1 < len(br.lam) and (br.lam[i] - p.lam) * (br.lam[i] - br.lam[i + 1]) > 0) else i
+        Z.insert(j, np.concatenate([st.pack(p.A, p.nu, fix), [p.lam]]))
+    return _branch_from(c, np.array(Z), fix, G, br.name, br.special)
 
 
 def beating_branch(c, direction, lam_hi, *, ds=None, n_max=200, G=1.0):
@@ -256,8 +277,9 @@ def beating_branch(c, direction, lam_hi, *, ds=None, n_max=200, G=1.0):
     _, nu_thr = cf.beating(c, thr, G * G, direction)
     ds = _chord(lam_hi - thr, B, nu - nu_thr) / n_max if ds is None else ds
     name = "longitudinal beating" if direction == "x" else "transverse beating"
-    return continue_branch(c, B * e, nu, lam_hi, fix=fix, G=G, direction=-1, ds=ds,
-                           n_max=n_max, amp_min=2e-2 * B, name=name)
+    br = continue_branch(c, B * e, nu, lam_hi, fix=fix, G=G, direction=-1, ds=ds,
+                         n_max=n_max, amp_min=2e-2 * B, name=name)
+    return _with_special_points(c, br, fix, G)
 
 
 def _chord(*d):
@@ -338,19 +360,39 @@ def elliptical_whirling_branch(c, lam_hi, *, ds=None, n_max=200, G=1.0, ratio_st
     return _branch_from(c, Z, 1, G, br.name, special)
 
 
-def elliptical_whirling_at(c, lam, lam_start=None):
+def elliptical_whirling_at(c, lam, lam_start=None, ratio_stop=2e-2):
     """Clockwise elliptical whirling (A, nu) at G = 1, dF = lambda > dF_W: continued from the
-    circular-whirling guess at ``lam_start`` (default max(2 lambda, 4 dF_W)) down to lambda."""
+    circular-whirling guess at ``lam_start`` (default max(2 lambda, 4 dF_W)) down to lambda.
+
+    Close to the birth (|A_x| < ``ratio_stop`` |A| before lambda is reached) the branch is
+    followed with |A_x| = w as the parameter, and w is found by the secant method on
+    lambda(w^2), which is nearly linear there (lambda - dF_W ~ w^2)."""
     lw = cf.dF_W(c)
     if not lam > lw:
         raise ValueError(f"elliptical whirling exists for dF/G^2 > dF_W/G^2 = {lw:.6g}, got {lam}")
     lam_start = max(2 * lam, 4 * lw) if lam_start is None else lam_start
     A0, nu0 = st.circular_guess(c, lam_start, +1)
     br = continue_branch(c, A0, nu0, lam_start, fix=1, direction=-1, lam_min=lam,
-                         ds=(lam_start - lam) / 20, n_max=400, stop_at_fold=True,
+                         ds=(lam_start - lam) / 20, n_max=400, ratio_min=ratio_stop,
                          with_stability=False)
-    # the last point inside the window is the guess for the natural-parameter solve at lambda
-    return st.solve(br.A[-1], br.nu[-1], lam, 1.0, c, fix=1)
+    A, nu, l0 = br.A[-1], br.nu[-1], br.lam[-1]
+    if abs(A[0]) >= 1.5 * ratio_stop * np.sqrt(ellipse.norm2(A)):
+        # stopped by the lambda window: the last point is the guess for the solve at lambda
+        return st.solve(A, nu, lam, 1.0, c, fix=1)
+    A = st.phase_fix(A, 1)
+    q0, u0 = abs(A[0]) ** 2, np.array([np.angle(A[0]), A[1].real, nu, l0])
+    q1 = q0 / 2
+    u1 = _solve_fixed_w(c, np.sqrt(q1), *u0, 1.0)
+    for _ in range(60):
+        if u1[3] == u0[3]:
+            break
+        q2 = q1 + (lam - u1[3]) * (q1 - q0) / (u1[3] - u0[3])
+        q2 = min(max(q2, q1 / 10), 10 * q1)        # keep the secant step tame
+        q0, u0 = q1, u1
+        q1, u1 = q2, _solve_fixed_w(c, np.sqrt(q2), *u1, 1.0)
+        if abs(u1[3] - lam) <= 4e-16 * abs(lam):
+            break
+    return np.array([np.sqrt(q1) * np.exp(1j * u1[0]), u1[1]]), u1[2]
 
 
 @dataclass

@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 from derivation.artifacts import atomic_write_bytes  # noqa: E402
@@ -87,7 +88,10 @@ def fig2(c, out):
         ax.plot(s, y, color=col, label=fr"$\mathcal{{F}}={F}$")
         if F:
             ins.plot(s, y, color=col)
-    ins.set_title("$\\mathcal{F}\\neq0$", fontsize=7)
+    lo = min(ell(s, F).min() for F in Fs[2:])
+    hi = max(ell(s, F).max() for F in Fs[2:])
+    ins.set_ylim(lo - 0.1 * (hi - lo), hi + 0.1 * (hi - lo))     # stretched: F = 10 leaves it
+    ins.set_title("$\\mathcal{F}\\neq0$ (stretched)", fontsize=7)
     ins.tick_params(labelsize=6)
     ax.set_xlabel("$s$")
     ax.set_ylabel(r"$\ell(s)$")
@@ -146,7 +150,7 @@ def fig3(c, out):
 # Fig. 4: shear-free bifurcation diagram
 # ---------------------------------------------------------------------------------------------
 def _shear_free_data(c, dFs):
-    beat, whirl = [], []
+    beat, whirl = [(0.0, 0.0, "planar")], [(0.0, 0.0, "stable", np.zeros(2))]   # born at dF = 0
     for dF in dFs[dFs > 0]:
         B, nu = cf.free_beating(c, dF)
         A, nu = st.solve(np.array([B, 0j]), nu, dF, 0.0, c, fix=0)
@@ -171,7 +175,7 @@ def fig4(c, out):
     ax.set_xlabel(r"$\Delta\mathcal{F}$")
     ax.set_ylabel(r"$|\bar{\mathbf{A}}|$")
     ax.set_xlim(-1, 1)
-    ax.legend(fontsize=7, loc="center left")
+    ax.legend(fontsize=7, loc="lower right", bbox_to_anchor=(1.0, 0.06))
     A = whirl[-1][3]
     for k, (pos, sign, title) in enumerate((([0.06, 0.62, 0.3, 0.33], +1, "clockwise"),
                                             ([0.06, 0.22, 0.3, 0.33], -1, "counter-clockwise"))):
@@ -201,7 +205,10 @@ def fig5(c, out):
         a1.plot(lams, roots[:, k].real, color=col, label=fr"$\sigma^{{({k + 1})}}$")
         a2.plot(lams, roots[:, k].imag, color=col)
     cfr = cf.out_of_plane_rates(c, lams[::40], 1.0, "y")
-    a1.plot(lams[::40], cfr.real, "k.", ms=3, label="eq. (quadratic ax trans)")
+    a1.plot(lams[::40], cfr[:, 0].real, "k.", ms=3, label="eq. (quadratic ax trans)")
+    a1.plot(lams[::40], cfr[:, 1].real, "k.", ms=3)
+    a2.plot(lams[::40], cfr[:, 0].imag, "k.", ms=3)
+    a2.plot(lams[::40], cfr[:, 1].imag, "k.", ms=3)
     for a in (a1, a2):
         a.axhline(0, color="0.6", lw=0.5)
         a.axvline(lw, color="0.6", lw=0.5, ls=":")
@@ -306,6 +313,8 @@ def _panel_shape(ax, c, m, key):
         ax.set_ylabel("$z$")
     else:
         _projection(ax, m, s.A, 1.0)
+        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(2))
+        ax.tick_params(labelsize=7)
         ax.set_xlabel(r"$x/\mathcal{G}$")
         ax.set_ylabel(r"$y/\mathcal{G}$")
     ax.set_title(f"({key}) {name}, $\\Delta\\mathcal{{F}}/\\mathcal{{G}}^2={lam:g}$", fontsize=7)
@@ -322,7 +331,8 @@ def fig6(c, out, D=None):
     fig, axes = plt.subplots(2, 4, figsize=(13, 6.2))
     for ax, key in zip(axes.flat, "abcdefgh"):
         panels[key](ax)
-        ax.text(-0.16, 1.04, f"({key})", transform=ax.transAxes, fontsize=9, weight="bold")
+        if key in "abcd":                      # (e-h) carry their label in the title
+            ax.text(-0.16, 1.04, f"({key})", transform=ax.transAxes, fontsize=9, weight="bold")
     fig.tight_layout()
     paths += _save(fig, out, "fig6")
     for key in "abcdefgh":
@@ -337,9 +347,13 @@ def fig7(c, out, D=None):
     ew = D.whirling_cw
     ev = ew.eigenvalues
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(3.6, 4.0), sharex=True)
-    for k, col in enumerate(("0.3", "tab:blue", "tab:red", "tab:green")):
-        a1.plot(ew.lam, ev[:, k].real, ".", color=col, ms=1.5)
-        a2.plot(ew.lam, ev[:, k].imag, ".", color=col, ms=1.5)
+    rest = np.array([np.delete(e, np.argmin(np.abs(e - g))) for e, g in zip(ev, ew.goldstone)])
+    a1.plot(ew.lam, ew.goldstone.real, "-", color="0.4", lw=1, label="Goldstone (phase shift)")
+    a2.plot(ew.lam, ew.goldstone.imag, "-", color="0.4", lw=1)
+    for k, col in enumerate(("tab:blue", "tab:red", "tab:green")):
+        a1.plot(ew.lam, rest[:, k].real, ".", color=col, ms=2, label="other rates" if k == 0 else None)
+        a2.plot(ew.lam, rest[:, k].imag, ".", color=col, ms=2)
+    a1.legend(fontsize=7)
     for a in (a1, a2):
         a.axhline(0, color="0.6", lw=0.5)
     a1.set_ylabel(r"$\mathrm{Re}\,\sigma/\mathcal{G}^2$")

@@ -311,3 +311,48 @@ def states_at(c, dF, G):
             A, nu = solve(A, G * G * nu1, dF, G, c, fix=1)
             out.append(make_state(name, A, nu, dF, G, c))
     return out
+
+
+#: parts of A below this fraction of max |part| are rounding-level (e.g. a pinned phase) and print as 0
+ZERO_PART = 1e-12
+
+
+def perturbed(c, rel, rng):
+    """The coefficients multiplied by independent factors (1 + rel z), |z| <= 1 (complex)."""
+    from types import SimpleNamespace
+    names = ("alpha", "beta", "gamma", "xi_par", "xi_perp")
+    z = rng.uniform(-1, 1, size=(5, 2)) / np.sqrt(2)
+    return SimpleNamespace(**{n: complex(getattr(c, n)) * (1 + rel * complex(*z[k]))
+                              for k, n in enumerate(names)})
+
+
+def state_digits(c, dF, G, found, max_digits=12, rel=1e-9, trials=2, seed=0):
+    """Significant digits of each state in ``found`` (from :func:`states_at`) that survive the
+    rounding of the coefficients to double precision.
+
+    The sensitivity kappa = (relative change of (A, nu, sigma)) / rel is measured by re-solving
+    with the coefficients perturbed by ``rel``; the error is then about kappa * eps, and the digits
+    are those left by 10 kappa eps, capped at ``max_digits`` (near a bifurcation kappa grows and
+    fewer digits are claimed).  Returns {name: digits}.
+    """
+    rng = np.random.default_rng(seed)
+    kappa = {s.name: 1.0 for s in found}
+    for _ in range(trials):
+        other = {s.name: s for s in states_at(perturbed(c, rel, rng), dF, G)}
+        for s in found:
+            o = other.get(s.name)
+            if o is None:
+                kappa[s.name] = np.inf
+                continue
+            # componentwise: every real part printed (those above ZERO_PART * |A|) counts
+            y, yo = to_real(s.A), to_real(o.A)
+            big = np.abs(y) > ZERO_PART * np.max(np.abs(y))
+            dA = float(np.max(np.abs(yo - y)[big] / np.abs(y)[big])) if np.any(big) else 0.0
+            rs = max(np.max(np.abs(s.stability.eigenvalues)), abs(s.nu), 1e-300)
+            dnu = abs(o.nu - s.nu) / rs
+            dev = np.max(np.abs(np.sort_complex(o.stability.eigenvalues)
+                                - np.sort_complex(s.stability.eigenvalues))) / rs
+            kappa[s.name] = max(kappa[s.name], max(dA, dnu, dev) / rel)
+    eps = np.finfo(float).eps
+    return {n: int(min(max_digits, max(0, np.floor(-np.log10(10 * k * eps))))) if np.isfinite(k)
+            else 0 for n, k in kappa.items()}

@@ -285,3 +285,17 @@ def test_build_cache_and_compiler_errors(kernels, monkeypatch, tmp_path):
     with pytest.raises(build.CompilerNotFoundError, match="no C compiler"):
         build.build(src, lib_dir=tmp_path)
     assert not list(tmp_path.glob("*.so"))
+
+
+def test_shear_free_derivation_agrees_with_the_G0_scene(kernels):
+    """The derivation's separate shear-free equation (when present) gives the same kernel as
+    setting G = 0 in the full one: two derivations, one right-hand side."""
+    path = af.ROOT / "generated" / "amplitude_equation_shear_free.json"
+    if not path.exists() or not af.DERIVED.exists():
+        pytest.skip("the derivation's shear-free equation is not there")
+    other = Kernel("shear_free", equation=path)
+    rng = np.random.default_rng(6)
+    y = rng.normal(size=(1000, 4)) * 0.05
+    P = random_params(rng, 1000)
+    a, b = other.rhs(y, P), kernels["shear_free"].rhs(y, P)
+    assert np.max(np.abs(a - b) / term_scale(y, P)[:, None]) < 1e-15

@@ -154,3 +154,17 @@ def test_derived_integrands_match_the_hand_typed_appendix():
     with mp.workdps(50):
         for n in names:
             assert C.agreeing_digits(derived[n], ref[n], 40) == 40, n
+
+
+def test_trees_that_need_no_mode_still_evaluate():
+    s = trees.var("s")
+    doc = {"schema": 1, "drag": "1/2", "shear": True,
+           "coefficients": {"gamma": ["num", "3/4"],
+                            "xi_par": trees.integral(trees.L(0, s), s, 0, 1).tree}}
+    r = C.compute(["gamma", "xi_par"], digits=20, doc=doc)
+    assert r.fields == ["ell"]
+    with mp.workdps(30):
+        assert mp.mpf(r.values["gamma"]["re"]) == mp.mpf("0.75")
+        ell = reference.ell_closed_form(r.raw["Fc"])
+        want = mp.quad(lambda x: ell(x, 0), [0, 1])
+        assert C.agreeing_digits(r.raw["xi_par"], want, 20) >= 19

@@ -132,3 +132,25 @@ def test_out_that_is_a_file_is_rejected(tmp_path, capsys):
     f.write_text("x")
     assert derive.main(["--out", str(f)]) == 2
     assert f.read_text() == "x"
+
+
+def test_tex_is_balanced_and_in_the_papers_notation(full):
+    out, _ = full
+    tex = derive.output_paths(out, True)["tex"].read_text()
+    body = tex.replace("\\{", "").replace("\\}", "")
+    assert body.count("{") == body.count("}")
+    assert body.count("\\left") == body.count("\\right")
+    import re
+    envs = re.findall(r"\\(begin|end)\{([a-z*]+)\}", tex)
+    stack = []
+    for kind, env in envs:
+        if kind == "begin":
+            stack.append(env)
+        else:
+            assert stack.pop() == env
+    assert not stack
+    # custom printing covers every field derivative and end value (no raw SymPy forms left)
+    for raw in ("Subs", "Derivative", "varphic", "adjointc", r"\frac{d}{d s}", r"\left. "):
+        assert raw not in tex, raw
+    for notation in (r"{\varphi^{*}}'", r"{\phi^{*}}'''", r"\ell_c'", r"\xi^{\parallel}", r"\Delta\mathcal{F}"):
+        assert notation in tex, notation

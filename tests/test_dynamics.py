@@ -336,3 +336,19 @@ def test_shapes_clamped_and_tip():
     assert np.allclose(r[:, 0, :], 0, atol=1e-10)                # clamped base
     tip = 0.7 * m.ell(1.0) * np.array([1, 0]) + 2 * np.real(np.exp(1j * np.linspace(0, 2 * np.pi, 7))[:, None] * A)
     assert np.allclose(r[:, -1, :2], tip, atol=1e-10)
+
+
+@pytest.mark.parametrize("c", SETS)
+def test_elliptical_whirling_born_as_pitchfork_at_dF_W(c):
+    """Just above dF_W the longitudinal component grows like (dF - dF_W)^(1/2) (a pitchfork of
+    cycles from transverse beating) and the state is stable; the eccentricity tends to 1."""
+    lw = cf.dF_W(c)
+    ws, es = [], []
+    for f in (1e-10, 1e-8, 1e-6, 1e-4):
+        A, nu = co.elliptical_whirling_at(c, lw * (1 + f))
+        assert st.stability(A, nu, lw * (1 + f), 1.0, c).stable
+        ws.append(abs(A[0]))
+        es.append(el.eccentricity(A))
+    ratios = np.array(ws[1:]) / np.array(ws[:-1])
+    assert np.allclose(ratios, 10, rtol=1e-3)          # w ~ (dF - dF_W)^(1/2)
+    assert es[0] > es[1] > es[2] > es[3] and 1 - es[0] < 1e-9

@@ -88,3 +88,19 @@ def test_classify_states(coeffs):
         assert abs(att.nu - s.nu) < 1e-10 * max(abs(s.nu), 1)
     A = np.array([1e-3, 2e-3 + 1e-3j])       # not a quasi-steady state
     assert not runs.classify(A, 0.02, 1.0, c).converged
+
+
+def test_kernel_agrees_with_numpy_equations(coeffs, kernel):
+    """The compiled kernel (from the derived equation) and dynamics.states' numpy transcription of
+    eqs. (amplitude shear) and (linearised about quasisteady) agree to rounding."""
+    from dynamics import states as st
+    c = coeffs
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        A = 0.02 * (rng.normal(size=2) + 1j * rng.normal(size=2))
+        nu, dF, G = rng.normal() * 0.1, rng.uniform(-0.02, 0.05), rng.uniform(0, 2)
+        p = c.params(dF, G)
+        f = st.to_real(st.rhs(A, dF, G, c))
+        assert np.allclose(kernel.rhs(st.to_real(A), p), f, rtol=0, atol=1e-13 * np.abs(f).max())
+        L = st.linearisation(A, nu, dF, G, c)
+        assert np.allclose(kernel.linearisation(A, nu, p), L, rtol=0, atol=1e-13 * np.abs(L).max())

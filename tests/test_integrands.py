@@ -90,3 +90,35 @@ def test_integrands_document_validates_and_has_the_contract_layout(derived):
     assert set(free["coefficients"]) == {"Lambda", "alpha", "beta", "gamma"}
     with pytest.raises(ValueError):
         IT.integrands_document({"Lambda": derived.numbers["Lambda"]}, shear=False)
+
+
+# --- property: random expressions of the supported kinds survive the round trip ---------------
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_FUNCS = [varphi, varphic, ell, S.adjoint, S.adjointc]
+_leaf = st.one_of(
+    st.fractions(min_value=-5, max_value=5, max_denominator=7).map(lambda x: sp.Rational(x.numerator, x.denominator)),
+    st.sampled_from([I, Fc, omega, c, s]),
+    st.tuples(st.sampled_from(_FUNCS), st.integers(0, 4), st.sampled_from([s, sp.Integer(0), sp.Integer(1)]))
+    .map(lambda t: fd(t[0], t[1], t[2])),
+)
+
+
+def _extend(children):
+    return st.one_of(
+        st.lists(children, min_size=2, max_size=3).map(lambda xs: sp.Add(*xs)),
+        st.lists(children, min_size=2, max_size=3).map(lambda xs: sp.Mul(*xs)),
+        st.tuples(children, st.integers(1, 3)).map(lambda t: t[0] ** t[1]),
+        children.filter(lambda e: not e.has(p)).map(lambda e: Integral(e.xreplace({s: p}), (p, 0, s))),
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.recursive(_leaf, _extend, max_leaves=8))
+def test_round_trip_property(e):
+    tree = IT.sympy_to_tree(e)
+    trees.validate(tree)
+    back = IT.tree_to_sympy(tree)
+    assert sp.expand(back - e) == 0
+    assert IT.sympy_to_tree(back) == tree

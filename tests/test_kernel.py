@@ -134,3 +134,26 @@ def test_batch_equals_single_runs_and_uses_threads(kernel):
     assert np.all(lc.status == 1) and np.all(lc.t < 200.0)
     with pytest.raises(ValueError, match="P must have shape"):
         kernel.integrate_batch(Yb, P[:3], 1.0)
+
+
+def test_t_eval_after_an_event_is_nan_and_scenes_integrate(kernel, tmp_path):
+    p = af.params(DF, G)
+    sub = p.copy()
+    sub[0], sub[2] = abs(p[0]), abs(p[2])
+    tr = kernel.integrate(Y0, 100.0, sub, 1e-9, 1e-12, blowup=10.0, t_eval=[0.0, 1.0, 99.0])
+    assert tr.event == "blowup" and np.all(np.isfinite(tr.y[:2])) and np.all(np.isnan(tr.y[2]))
+    eq = af.equation_path(tmp_path)
+    planar = Kernel("planar", equation=eq)
+    free = Kernel("shear_free", equation=eq)
+    # planar: longitudinal beating |A_x|^2 -> gamma_r (dF - dF_par) / -(alpha_r + beta_r),
+    # eq. (mag nu long), reached from a small planar amplitude
+    tr = planar.integrate(Y0[:2], 60.0, p, 1e-10, 1e-13)
+    dFpar = p[6] / p[4] * G**2
+    B2 = p[4] * (DF - dFpar) / -(p[0] + p[2])
+    assert abs(np.sum(tr.y_final**2) / B2 - 1) < 1e-8
+    # shear-free kernel = full kernel at G = 0
+    p0 = p.copy()
+    p0[11] = 0.0
+    a = free.integrate(Y0, 10.0, p, 1e-10, 1e-13)
+    b = kernel.integrate(Y0, 10.0, p0, 1e-10, 1e-13)
+    assert np.allclose(a.y_final, b.y_final, rtol=0, atol=1e-12)

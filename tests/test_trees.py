@@ -102,12 +102,13 @@ def test_closed_form_and_pointwise_quadrature_agree_on_nested_integrals():
 
 
 def test_pointwise_error_falls_with_precision():
-    tree = nested_tree()
+    tree = (integral(s * V(0, s) * integral(p * V(1, p) * P(0, p), p, 0, s), s, 0, 1)
+            + integral(integral(V(0, p), p, num("1/3"), s) * sym("c"), s, 0, 1)).tree
     syms = {"Fc": mp.mpf(3), "omega": mp.mpf(2), "c": mp.mpf("0.3")}
     with mp.workdps(60):
         exact = T.Evaluator(syms, fields()).value(tree)
     errs = []
-    for dps in (10, 20, 30):
+    for dps in (8, 13, 18):
         with mp.workdps(dps):
             errs.append(abs(T.PointwiseEvaluator(syms, pointwise(fields())).value(tree) - exact))
     assert errs[0] > errs[1] > errs[2]
