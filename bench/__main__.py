@@ -23,7 +23,9 @@ def main(argv=None):
             return 2
         print(f"== bench/{area}.py", flush=True)
         t0 = time.perf_counter()
-        rc = subprocess.call([sys.executable, str(script)], cwd=HERE.parent)
+        # run as a module from the project root: a script's own folder on sys.path would let
+        # bench/derivation.py shadow the derivation package
+        rc = subprocess.call([sys.executable, "-m", f"bench.{area}"], cwd=HERE.parent)
         print(f"   ({time.perf_counter() - t0:.1f} s, exit {rc})", flush=True)
         if rc:
             failed.append(area)

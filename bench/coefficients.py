@@ -26,11 +26,13 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__)
 from mpmath import mp
 
 from derivation import coefficients as C
-from derivation.artifacts import atomic_write_text
+from derivation import trees
+from derivation.artifacts import GENERATED, atomic_write_text
 from derivation.reference import DOCUMENT
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "results" / "coefficients.md"
+DERIVED = GENERATED / "integrands.json"
 NAMES = ["Lambda"] + list(C.NAMES)
 QUAD_TIMEOUT = 600
 
@@ -41,11 +43,11 @@ def timed(fn, *a, **k):
     return out, time.perf_counter() - t
 
 
-def cold_cli(digits):
+def cold_cli(digits, integrands):
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
         subprocess.run([sys.executable, "-m", "derivation", "coefficients", "--digits", str(digits),
-                        "--integrands", "reference", "--out", tmp], check=True,
+                        "--integrands", integrands, "--out", tmp], check=True,
                        capture_output=True, cwd=HERE.parent)
         return time.perf_counter() - t
 
@@ -77,22 +79,36 @@ def main():
              "Whole set Fc, omega, Lambda, alpha, beta, gamma, xi_par, xi_perp from the reference "
              "trees (derivation/reference.py).", "",
              "## Closed form with verification (two working precisions), in one process", "",
-             "| digits | seconds | working precisions | min verified digits |",
-             "|---:|---:|---|---:|"]
+             "Reference trees, and the derived trees (generated/integrands.json, the default "
+             "input of the command line) when present.", "",
+             "| digits | seconds (reference) | seconds (derived) | working precisions | "
+             "min verified digits |", "|---:|---:|---:|---|---:|"]
+    derived = trees.load(DERIVED) if DERIVED.exists() else None
     C.compute(["gamma"], digits=5)      # the one-off double-precision threshold scan
     for d in (15, 50, 100, 300, 1000, 3000):
         r, dt = timed(C.compute, NAMES, d)
         v = min(x["digits"] for x in r.values.values())
-        lines.append(f"| {d} | {dt:.3f} | {r.working_precisions} | {v} |")
+        if derived is not None:
+            rd, dtd = timed(C.compute, NAMES, d, doc=derived)
+            v = min([v] + [x["digits"] for x in rd.values.values()])
+            tdd = f"{dtd:.3f}"
+        else:
+            tdd = "(absent)"
+        lines.append(f"| {d} | {dt:.3f} | {tdd} | {r.working_precisions} | {v} |")
         print(lines[-1], flush=True)
     lines += ["", "## Cold command line (fresh process, no cache, includes imports and the "
-              "threshold scan)", "", "| digits | seconds |", "|---:|---:|"]
+              "threshold scan; best of 3)", "", "| digits | integrands | seconds |", "|---:|---|---:|"]
     for d in (100, 1000):
-        lines.append(f"| {d} | {cold_cli(d):.3f} |")
-        print(lines[-1], flush=True)
+        for src in ["reference"] + ([str(DERIVED)] if DERIVED.exists() else []):
+            best = min(cold_cli(d, src) for _ in range(3))
+            name = "reference" if src == "reference" else "generated/integrands.json"
+            lines.append(f"| {d} | {name} | {best:.3f} |")
+            print(lines[-1], flush=True)
     lines += ["", "## One evaluation at the same working precision: closed form vs mpmath.quad",
               "", "mpmath.quad: Gauss-Legendre, nested variable-limit integrals as chained "
               "cumulative quadratures; ell_c from the printed trigonometric form.", "",
+              "Closed form: best of 5; quad: one run in a fresh process (threshold excluded from "
+              "both).", "",
               "| digits (dps) | closed form s | mpmath.quad s | quad / closed | "
               "min agreeing digits |", "|---|---:|---:|---:|---:|"]
     for d in (15, 20, 50):
@@ -101,6 +117,7 @@ def main():
             from derivation import linear
             linear.threshold()
         closed, tc = timed(C.closed_form_values, DOCUMENT, NAMES, dps)
+        tc = min([tc] + [timed(C.closed_form_values, DOCUMENT, NAMES, dps)[1] for _ in range(4)])
         q = quad_in_subprocess(dps)
         if q is None:
             lines.append(f"| {d} ({dps}) | {tc:.4f} | > {QUAD_TIMEOUT} (skipped) | | |")

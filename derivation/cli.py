@@ -84,18 +84,15 @@ def _load_integrands(spec):
     return doc, source, artifacts.sha256_bytes(path.read_bytes())
 
 
-def _request(args):
-    """Validated request (everything checked before anything is computed or written)."""
-    from .coefficients import NAMES, SHEAR_FREE, parse_drag
+def _options(args):
+    """digits, drag and the --only list, checked (before any integrands are read)."""
+    from .coefficients import parse_drag
     digits = _digits(args.digits)
     try:
         drag = parse_drag(args.drag)
     except ValueError as exc:
         raise UsageError(str(exc)) from None
-    doc, source, sha = _load_integrands(args.integrands)
-    if doc.get("drag", "1/2") != "c" and parse_drag(doc["drag"]) != drag:
-        raise UsageError(f"{source} was derived for drag c = {doc['drag']}; it cannot give c = {drag}")
-    available = set(doc["coefficients"])
+    wanted = None
     if args.only is not None:
         wanted = [w.strip() for w in args.only.split(",") if w.strip()]
         if not wanted:
@@ -103,20 +100,21 @@ def _request(args):
         bad = [w for w in wanted if w not in KNOWN]
         if bad:
             raise UsageError(f"unknown coefficient(s) {', '.join(bad)} (known: {', '.join(KNOWN)})")
-        names = [w for w in wanted if w not in ("Fc", "omega")]
-        if args.shear_free:
-            shear = [w for w in names if w not in ("Lambda",) + SHEAR_FREE]
-            if shear:
-                raise UsageError(f"--shear-free excludes {', '.join(shear)}")
-    else:
-        # a shear-free derivation has no xi entries: its full set is alpha, beta, gamma
-        names = [n for n in ("Lambda",) + (SHEAR_FREE if args.shear_free else NAMES) if n in available]
-    missing = [n for n in names if n not in available]
-    if missing:
-        raise UsageError(f"{source} has no integrand for {', '.join(missing)}")
+    return digits, drag, wanted
+
+
+def _request(args):
+    """Validated request (everything checked before anything is computed or written)."""
+    from .coefficients import resolve_request
+    digits, drag, wanted = _options(args)
+    doc, source, sha = _load_integrands(args.integrands)
+    try:
+        names = resolve_request(doc, wanted, drag, args.shear_free)
+    except ValueError as exc:
+        raise UsageError(f"{source}: {exc}") from None
     out = Path(args.out) if args.out else artifacts.GENERATED
     return {"digits": digits, "drag": drag, "doc": doc, "source": source, "sha": sha,
-            "names": names, "only": sorted(set(names)) if args.only is not None else None,
+            "names": names, "only": sorted(set(names)) if wanted is not None else None,
             "shear_free": bool(args.shear_free), "route": args.route, "out": out}
 
 
@@ -229,7 +227,7 @@ def main(argv=None):
         if args.command is None:
             raise UsageError("a command is required: derive, coefficients or all")
         if args.command == "all":
-            _request_check_only(args)
+            _options(args)   # fail on bad options before the (slow) derivation runs
             rc = _derive((["--shear-free"] if args.shear_free else [])
                          + (["--out", args.out] if args.out else []))
             if rc:
@@ -240,17 +238,3 @@ def main(argv=None):
     except UsageError as exc:
         sys.stderr.write(f"error: {exc}\n")
         return 2
-
-
-def _request_check_only(args):
-    """Validate the coefficient options of ``all`` before the (slow) derivation runs."""
-    _digits(args.digits)
-    from .coefficients import parse_drag
-    try:
-        parse_drag(args.drag)
-    except ValueError as exc:
-        raise UsageError(str(exc)) from None
-    if args.only is not None:
-        bad = [w.strip() for w in args.only.split(",") if w.strip() and w.strip() not in KNOWN]
-        if bad:
-            raise UsageError(f"unknown coefficient(s) {', '.join(bad)} (known: {', '.join(KNOWN)})")

@@ -29,7 +29,7 @@ from mpmath import mp
 from . import trees as T
 from .expoly import Basis, ExpPoly
 
-__all__ = ["NAMES", "SHEAR_FREE", "Result", "compute", "closed_form_values", "quad_values",
+__all__ = ["NAMES", "SHEAR_FREE", "Result", "compute", "resolve_request", "closed_form_values", "quad_values",
            "agreeing_digits", "format_real", "parse_drag", "needed_fields"]
 
 #: coefficients of eq. (amplitude shear), in print order
@@ -51,6 +51,26 @@ def parse_drag(text):
     if not 0 <= c < 1:
         raise ValueError(f"drag c must satisfy 0 <= c < 1 (drag tensor I - c t t), got {text!r}")
     return c
+
+
+def resolve_request(doc, names, drag, shear_free=False):
+    """The coefficient names a request computes, or ValueError saying why it cannot be served.
+
+    names None: everything the document has (shear_free: Lambda, alpha, beta, gamma); Fc and
+    omega are always computed and need no tree, so they are dropped from ``names``.
+    """
+    available = list(doc["coefficients"])
+    if doc.get("drag", "1/2") != "c" and parse_drag(doc.get("drag", "1/2")) != drag:
+        raise ValueError(f"the integrands were derived for drag c = {doc['drag']}, not c = {drag}")
+    if names is None:
+        names = [n for n in ("Lambda",) + (SHEAR_FREE if shear_free else NAMES) if n in available]
+    names = [n for n in dict.fromkeys(names) if n not in ("Fc", "omega")]
+    for n in names:
+        if shear_free and n in ("xi_par", "xi_perp"):
+            raise ValueError(f"{n} is a shear coefficient, excluded by a shear-free request")
+        if n not in available:
+            raise ValueError(f"no integrand for {n!r} (available: {', '.join(available)})")
+    return names
 
 
 def needed_fields(doc, names):
@@ -286,17 +306,7 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
     if doc is None:
         from .reference import DOCUMENT as doc
     T.validate_document(doc)
-    available = list(doc["coefficients"])
-    if doc.get("drag", "1/2") != "c" and parse_drag(doc.get("drag", "1/2")) != c:
-        raise ValueError(f"the integrands were derived for drag c = {doc['drag']}, not {c}")
-    if names is None:
-        names = [n for n in ("Lambda",) + (SHEAR_FREE if shear_free else NAMES) if n in available]
-    names = list(dict.fromkeys(names))
-    for n in names:
-        if n not in available:
-            raise ValueError(f"no integrand for {n!r} (available: {', '.join(available)})")
-        if shear_free and n in ("xi_par", "xi_perp"):
-            raise ValueError(f"{n} is a shear coefficient; not part of a shear-free request")
+    names = resolve_request(doc, names, c, shear_free)
     evaluate = {"closed": closed_form_values, "quad": quad_values}[route]
     g = guard or max(10, digits // 50)
     attempts = []

@@ -88,14 +88,6 @@ class Basis:
                 out[j] += sign * a
         return tuple(out)
 
-    def describe(self, key):
-        """Readable exponent, e.g. '2*k1 - ck1'."""
-        parts = []
-        for a, name in zip(key, self.names):
-            if a:
-                parts.append(("%+d*%s" % (a, name)).replace("+1*", "+").replace("-1*", "-"))
-        return " ".join(parts).lstrip("+") or "0"
-
 
 def _padd(p, q):
     if len(p) < len(q):
@@ -299,11 +291,6 @@ class ExpPoly:
             raise ValueError("ExpPoly depends on s")
         p = self.terms.get(self.basis.zero)
         return p[0] if p else mp.mpf(0)
-
-    def min_nonzero_exponent(self):
-        """smallest |m| over the non-zero exponents present (a measure of cancellation risk)."""
-        vals = [abs(self.basis.value(k)) for k in self.terms if k != self.basis.zero]
-        return min(vals) if vals else None
 
     def __len__(self):
         return sum(len(p) for p in self.terms.values())

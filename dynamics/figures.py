@@ -313,7 +313,8 @@ def _panel_shape(ax, c, m, key):
         ax.set_ylabel("$z$")
     else:
         _projection(ax, m, s.A, 1.0)
-        ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(2))
+        if key == "f":                         # narrow: the beating is transverse
+            ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(2))
         ax.tick_params(labelsize=7)
         ax.set_xlabel(r"$x/\mathcal{G}$")
         ax.set_ylabel(r"$y/\mathcal{G}$")

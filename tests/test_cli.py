@@ -101,7 +101,7 @@ def test_content_is_deterministic_except_provenance(tmp_path):
     (["--drag", "abc"], "drag"),
     (["--drag", "1.5"], "drag"),
     (["--drag", "0.3"], "derived for drag"),
-    (["--shear-free", "--only", "xi_perp"], "excludes"),
+    (["--shear-free", "--only", "xi_perp"], "excluded by a shear-free"),
     (["--integrands", "/nonexistent/integrands.json"], "not found"),
     (["--nonsense"], "unrecognized"),
 ])

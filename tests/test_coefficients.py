@@ -89,7 +89,7 @@ def test_subset_builds_only_what_it_needs(monkeypatch):
     assert "ell" not in r.modes
     sf = C.compute(digits=20, shear_free=True)
     assert set(sf.values) == {"Fc", "omega", "Lambda", "alpha", "beta", "gamma"}
-    with pytest.raises(ValueError, match="shear"):
+    with pytest.raises(ValueError, match="shear-free"):
         C.compute(["xi_par"], digits=20, shear_free=True)
     monkeypatch.undo()
     full = C.compute(["xi_perp"], digits=20)

@@ -352,3 +352,17 @@ def test_elliptical_whirling_born_as_pitchfork_at_dF_W(c):
     ratios = np.array(ws[1:]) / np.array(ws[:-1])
     assert np.allclose(ratios, 10, rtol=1e-3)          # w ~ (dF - dF_W)^(1/2)
     assert es[0] > es[1] > es[2] > es[3] and 1 - es[0] < 1e-9
+
+
+@pytest.mark.parametrize("c", SETS)
+def test_fold_detection_in_plain_continuation(c):
+    """Plain pseudo-arclength continuation of elliptical whirling in lambda, with small steps,
+    detects the fold where the branch turns back (its birth from transverse beating).  There the
+    fold coincides with a branch point, so the corrector is singular close to it and the fold is
+    located less sharply (1e-8) than by the |A_x|-parametrised route (1e-12, test above)."""
+    A0, nu0 = st.circular_guess(c, 0.03, +1)
+    br = co.continue_branch(c, A0, nu0, 0.03, fix=1, direction=-1, ds=3e-4, n_max=2000,
+                            stop_at_fold=True, with_stability=False)
+    folds = [p.lam for p in br.special if p.kind == "fold"]
+    assert len(folds) == 1 and rel(folds[0], cf.dF_W(c)) < 1e-8
+    assert np.all(np.diff(br.lam) < 0)
