@@ -59,7 +59,8 @@
 #define CNT_NREJECT 3
 #define SF_NCNT 4
 
-/* Butcher tableau and error/dense-output weights (scipy dop853_coefficients.py). */
+/* Butcher tableau and error/dense-output weights (scipy dop853_coefficients.py). The nodes C are
+ * kept for reference only: the amplitude equation is autonomous, so no stage needs its time. */
 static const double C1 = 0.526001519587677318785587544488e-01;
 static const double C2 = 0.789002279381515978178381316732e-01;
 static const double C3 = 0.118350341907227396726757197510;
@@ -427,6 +428,9 @@ static int dop853(const double *restrict p, double t, double *restrict y, double
                  + A9_6 * K[6][i] + A9_7 * K[7][i], A9_8)
         STAGE(10, A10_0 * K[0][i] + A10_3 * K[3][i] + A10_4 * K[4][i] + A10_5 * K[5][i]
                  + A10_6 * K[6][i] + A10_7 * K[7][i] + A10_8 * K[8][i], A10_9)
+        STAGE(11, A11_0 * K[0][i] + A11_3 * K[3][i] + A11_4 * K[4][i] + A11_5 * K[5][i]
+                 + A11_6 * K[6][i] + A11_7 * K[7][i] + A11_8 * K[8][i] + A11_9 * K[9][i],
+              A11_10)
         /* the new solution (order 8): row 12 of A is the weight vector B */
         double ynew[N], dsum[N];
         for (i = 0; i < N; i++) {

@@ -289,28 +289,43 @@ class Threshold:
 
 @functools.lru_cache(maxsize=None)
 def _threshold_double():
-    """Double-precision (Fc, omega): scan the leading collocation eigenvalue, bracket, bisect."""
-    def lead(F):
-        return _collocation_guesses(F)[0]
+    """Double-precision (Fc, omega): scan the leading collocation eigenvalue, bracket, then refine.
 
-    Fs = np.arange(0.0, 200.0, 2.0)
-    prev = None
-    for F in Fs:
-        r = lead(F).real
-        if prev is not None and prev[1] < 0 <= r:
-            lo, hi = prev[0], F
+    Re lambda_1(F) is smooth across the crossing, so false position (Illinois variant) reaches
+    the 1e-9 the Newton stage wants in a handful of eigenvalue solves, where bisection needs
+    thirty; the cold start of every command pays for this scan.
+    """
+    def rate(F):
+        return float(_collocation_guesses(F)[0].real)
+
+    step = 4.0
+    lo, flo = 0.0, rate(0.0)
+    for F in np.arange(step, 200.0 + step, step):
+        r = rate(F)
+        if flo < 0 <= r:
+            hi, fhi = float(F), r
             break
-        prev = (F, r)
+        lo, flo = float(F), r
     else:  # pragma: no cover - the scan always brackets the flutter point
-        raise RuntimeError("no threshold found for F in [0, 200)")
-    for _ in range(30):  # 2 / 2^30 ~ 2e-9: ample for the Newton stage that follows
-        mid = (lo + hi) / 2
-        if lead(mid).real < 0:
-            lo = mid
+        raise RuntimeError("no threshold found for F in [0, 200]")
+    side = 0
+    for _ in range(60):
+        mid = hi - fhi * (hi - lo) / (fhi - flo)
+        fm = rate(mid)
+        if fm < 0:
+            lo, flo = mid, fm
+            if side == -1:
+                fhi /= 2  # Illinois: halve the stale end so the bracket shrinks from both sides
+            side = -1
         else:
-            hi = mid
-    F = (lo + hi) / 2
-    return F, abs(lead(F).imag)
+            hi, fhi = mid, fm
+            if side == 1:
+                flo /= 2
+            side = 1
+        if hi - lo < 1e-9 * hi or abs(fm) < 1e-10:
+            break
+    F = mid
+    return F, abs(_collocation_guesses(F)[0].imag)
 
 
 def _threshold_newton(F0, w0, dps):
