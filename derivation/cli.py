@@ -59,6 +59,11 @@ def _parser():
         c.add_argument("--out", default=None, help="output folder (default generated/)")
         c.add_argument("--json", action="store_true", help="print the JSON document instead of a table")
     sub.add_parser("derive", help="symbolic derivation (writes generated/integrands.json)", add_help=False)
+    d = sub.add_parser("drag-table", help="markdown table of the coefficients against the drag c")
+    d.add_argument("--drags", default="0,0.3,0.5", help="comma-separated drag values c")
+    d.add_argument("--digits", default="12", help="verified digits per value (default 12)")
+    d.add_argument("--show", default="6", help="significant digits shown (<= verified)")
+    d.add_argument("--integrands", default=None, help="integrands JSON (default generated/integrands.json)")
     return p
 
 
@@ -209,6 +214,44 @@ def coefficients_main(args):
     return 0
 
 
+def _short(text, n):
+    """A verified decimal string shown to n significant digits (never more than it carries)."""
+    from mpmath import mp
+    with mp.workdps(len(text) + 5):
+        return mp.nstr(mp.mpf(text), n, strip_zeros=False, min_fixed=-6, max_fixed=6)
+
+
+def drag_table_main(args):
+    """Print the README's drag-law table: every entry computed here, with its verified digits."""
+    from .coefficients import compute, parse_drag
+    digits = _digits(args.digits)
+    show = min(_digits(args.show), digits)
+    try:
+        drags = [parse_drag(c.strip()) for c in args.drags.split(",") if c.strip()]
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if not drags:
+        raise UsageError("--drags needs at least one value")
+    doc, _, _ = _load_integrands(args.integrands)
+    names = ["alpha", "beta", "gamma", "xi_par", "xi_perp"]
+    rows, least = [], digits
+    for c in drags:
+        r = compute(names, digits, c, doc)
+        cells = []
+        for k in names:
+            v = r.values[k]
+            least = min(least, v["digits"])
+            n = min(show, v["digits"])
+            im = _short(v["im"], n)
+            sign = "-" if im.startswith("-") else "+"
+            cells.append(f"{_short(v['re'], n)} {sign} {im.lstrip('-')}i")
+        rows.append(f"| {c} | " + " | ".join(cells) + " |")
+    sys.stdout.write(f"| c | {' | '.join(names)} |\n|" + "---|" * (len(names) + 1) + "\n")
+    sys.stdout.write("\n".join(rows) + "\n")
+    sys.stdout.write(f"({show} significant digits shown; at least {least} verified for every entry)\n")
+    return 0
+
+
 def _derive(argv):
     try:
         from . import derive
@@ -234,6 +277,8 @@ def main(argv=None):
                 return rc
             if args.integrands is None and args.out:
                 args.integrands = str(Path(args.out) / "integrands.json")
+        if args.command == "drag-table":
+            return drag_table_main(args)
         return coefficients_main(args)
     except UsageError as exc:
         sys.stderr.write(f"error: {exc}\n")

@@ -43,9 +43,8 @@ def random_params(rng, n):
 def term_scale(y, P):
     """Size of the individual terms of eq. (amplitude shear) at each point (the scale against
     which the rounding of a sum of such terms is measured)."""
-    a2 = np.sum(y * y, axis=-1)
-    a = np.sqrt(a2)
-    cub = (np.hypot(P[:, 0], P[:, 1]) + np.hypot(P[:, 2], P[:, 3])) * a2 * a
+    a = 2 * np.max(np.abs(y), axis=-1)  # >= |A|, without squaring (no underflow for tiny A)
+    cub = (np.hypot(P[:, 0], P[:, 1]) + np.hypot(P[:, 2], P[:, 3])) * a * a * a
     lin = (np.hypot(P[:, 4], P[:, 5]) * np.abs(P[:, 10])
            + (np.hypot(P[:, 6], P[:, 7]) + np.hypot(P[:, 8], P[:, 9])) * P[:, 11] ** 2) * a
     return cub + lin
