@@ -158,7 +158,7 @@ def main():
                                        int(bt.nfev[0]))
         # scipy
         c, b, m, sol = best_time(lambda: solve_ivp(f_np, (0.0, T_END), Y0, method="DOP853",
-                                                   rtol=rtol, atol=atol), 3)
+                                                   rtol=rtol, atol=atol), 5)
         rows[("solve_ivp", tol)] = (err_of(sol.y[:, -1]), c, b, m, int(sol.nfev))
         # jitcode
 
@@ -238,16 +238,18 @@ def main():
       "(log-log interpolation) |")
     w("|---|---|---|---|---|")
 
-    def fmt(x):
-        return "n/a (outside the measured range)" if x is None else f"{x:.0f}x"
+    def fmt(a, b):
+        if a is None or b is None:
+            return "n/a (error outside the other method's measured range)"
+        return f"{a:.0f}x ({b:.0f}x)"
 
     for mine in ("kernel", "kernel batch"):
         for other in ("solve_ivp", "jitcode"):
             for tol in TOLS:
-                w(f"| {mine} | {other} | {tol:.0e} | {fmt(ratio_equal_tol(other, tol, mine))} "
-                  f"({fmt(ratio_equal_tol(other, tol, mine, 2))}) | "
-                  f"{fmt(ratio_equal_err(other, tol, mine))} "
-                  f"({fmt(ratio_equal_err(other, tol, mine, 2))}) |")
+                w(f"| {mine} | {other} | {tol:.0e} | "
+                  f"{fmt(ratio_equal_tol(other, tol, mine), ratio_equal_tol(other, tol, mine, 2))}"
+                  f" | {fmt(ratio_equal_err(other, tol, mine), ratio_equal_err(other, tol, mine, 2))}"
+                  " |")
     w("")
     w("## Right-hand side and batch throughput")
     w("")

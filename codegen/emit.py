@@ -503,6 +503,15 @@ def header_hashes(c_text: str) -> dict:
         s = line.strip(" *")
         if s.startswith("file sha256:"):
             out["file"] = s.split(":", 1)[1].strip()
+        elif s.startswith("expression sha256:"):
+            out["expression"] = s.split(":", 1)[1].split()[0]
         elif s.startswith("Emitter sha256:"):
             out["emitter"] = s.split(":", 1)[1].strip()
     return out
+
+
+def expression_sha256(path) -> str:
+    """sha256 of the two srepr strings of an amplitude-equation JSON (what the C depends on; the
+    file's provenance fields may change on every derivation run without changing the equation)."""
+    doc = json.loads(Path(path).read_bytes())
+    return hashlib.sha256("\n".join(doc.get("rhs", [])).encode()).hexdigest()

@@ -24,7 +24,6 @@ from pathlib import Path
 
 import numpy as np
 
-from derivation import artifacts
 
 from . import build as _build
 from . import emit as _emit
@@ -105,8 +104,9 @@ def kernel_source(scene: str, equation=None) -> str:
     """C source of ``scene``'s kernel.
 
     Default (``equation=None``): generated/kernel_<scene>.c, regenerated from
-    generated/amplitude_equation.json when its recorded hashes (equation file, emitter) are stale
-    or it is missing. With an explicit ``equation`` path the C is emitted in memory.
+    generated/amplitude_equation.json when its recorded hashes (of the equation's expressions and
+    of the emitter) are stale or it is missing. With an explicit ``equation`` path the C is emitted
+    in memory.
     """
     if scene not in _emit.SCENES:
         raise ValueError(f"unknown scene {scene!r}; expected one of {_emit.SCENES}")
@@ -118,8 +118,8 @@ def kernel_source(scene: str, equation=None) -> str:
         raise FileNotFoundError(
             f"{eq_path}: no amplitude equation to build the kernel from; run "
             "`python -m derivation derive` (make derive) first")
-    file_sha = artifacts.sha256_bytes(eq_path.read_bytes())
-    key = (file_sha, scene)
+    expr_sha = _emit.expression_sha256(eq_path)
+    key = (expr_sha, scene, str(eq_path.resolve()) if equation is not None else None)
     if key in _SOURCE_CACHE:
         return _SOURCE_CACHE[key]
     if equation is None:
@@ -127,7 +127,7 @@ def kernel_source(scene: str, equation=None) -> str:
         if c_path.exists():
             text = c_path.read_text()
             h = _emit.header_hashes(text)
-            if h.get("file") == file_sha and h.get("emitter") == _emit.emitter_sha256():
+            if h.get("expression") == expr_sha and h.get("emitter") == _emit.emitter_sha256():
                 _SOURCE_CACHE[key] = text
                 return text
         _emit.emit(scenes=[scene])

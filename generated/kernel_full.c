@@ -6,7 +6,7 @@
  *   file sha256:       052d53f3cc2eb9b6799d5a0efba7ed7a56d8964b069eb8f1aab28d06818c39c2
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      f71826b4485308fd14e128f50b69663767c064dd2bfce20ca5cd656b6bc0e637
+ * Emitter sha256:      7eb54e2bce324a6eb77633cb35ecd9d377708c30c31639986ffd47d27dc84a25
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian

@@ -241,7 +241,8 @@ def test_generated_files_header_and_emit_command(eq_path, tmp_path):
     sha = hashlib.sha256(Path(eq_path).read_bytes()).hexdigest()
     assert "DO NOT EDIT" in text and sha in text and 'SF_SCENE "full"' in text
     assert "eq. (amplitude shear)" in text and "eq. (linearised about quasisteady)" in text
-    assert emit.header_hashes(text) == {"file": sha, "emitter": emit.emitter_sha256()}
+    assert emit.header_hashes(text) == {"file": sha, "emitter": emit.emitter_sha256(),
+                                        "expression": emit.expression_sha256(eq_path)}
     # deterministic: emitting twice gives the same bytes
     again = emit.emit(eq_path, tmp_path / "again", scenes=("full",))[0].read_text()
     assert again == text
@@ -298,3 +299,36 @@ def test_shear_free_derivation_agrees_with_the_G0_scene(kernels):
     P = random_params(rng, 1000)
     a, b = other.rhs(y, P), kernels["shear_free"].rhs(y, P)
     assert np.max(np.abs(a - b) / term_scale(y, P)[:, None]) < 1e-15
+
+
+def test_default_kernel_source_is_regenerated_only_when_the_equation_changes(monkeypatch,
+                                                                             tmp_path):
+    from codegen import kernel as kmod
+    from derivation import artifacts
+    monkeypatch.setattr(artifacts, "GENERATED", tmp_path)
+    eq = af.write_fixture(tmp_path / "amplitude_equation.json")
+    monkeypatch.setattr(emit, "DEFAULT_EQUATION", eq)
+    monkeypatch.setattr(kmod, "_SOURCE_CACHE", {})
+    k = Kernel("planar")
+    c_file = tmp_path / "kernel_planar.c"
+    assert c_file.exists() and k.c_source == c_file.read_text()
+    stamp = c_file.stat().st_mtime_ns
+    # a rerun of the derivation that changes only provenance keeps the C file
+    doc = json.loads(eq.read_text())
+    doc["provenance"] = {"rerun": True}
+    eq.write_text(json.dumps(doc))
+    kmod._SOURCE_CACHE.clear()
+    Kernel("planar")
+    assert c_file.stat().st_mtime_ns == stamp
+    # a changed equation regenerates it (here: beta dropped)
+    Ax, Ay, Acx, Acy = sp.symbols("A_x A_y Ac_x Ac_y")
+    al, ga, dF = sp.symbols("alpha gamma dF")
+    doc["rhs"] = [sp.srepr(al * Acx * (Ax**2 + Ay**2) + ga * dF * Ax),
+                  sp.srepr(al * Acy * (Ax**2 + Ay**2) + ga * dF * Ay)]
+    eq.write_text(json.dumps(doc))
+    kmod._SOURCE_CACHE.clear()
+    k2 = Kernel("planar")
+    body = k2.c_source.split("static inline void sf_rhs")[1].split("\n}")[0]
+    assert k2.c_source != k.c_source and "beta_r" not in body
+    y, p = np.array([0.1, 0.2]), af.params(0.1, 1.0)
+    assert not np.allclose(k2.rhs(y, p), k.rhs(y, p))
