@@ -29,7 +29,8 @@ def main(argv=None):
     except SystemExit as exc:
         return int(exc.code or 0)
     scenes = tuple(args.scene or _emit.SCENES)
-    command = "python -m codegen emit" + (f" --equation {args.equation}" if args.equation else "")
+    # the header names the command, not this run's paths: regenerating elsewhere gives the same bytes
+    command = "python -m codegen emit"
     try:
         paths = _emit.emit(args.equation, args.out, scenes, command=command)
     except (FileNotFoundError, _emit.EquationFormatError) as exc:

@@ -422,7 +422,6 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
  * GENERATED FILE -- DO NOT EDIT. Regenerate with: {command}
  *
  * Source:  {Path(eq.path).name}
- *   file sha256:       {eq.file_sha256}
  *   expression sha256: {eq.expression_sha256}  (of the two srepr strings)
  *   declared sha256:   {eq.declared_sha256 or '(none)'}
  * Emitter sha256:      {emitter_sha256()}
@@ -440,7 +439,7 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
 #define SF_SCENE "{scene}"
 #define SF_DIM {dim}
 #define SF_NPAR {NPAR}
-#define SF_SOURCE_SHA256 "{eq.file_sha256}"
+#define SF_SOURCE_SHA256 "{eq.expression_sha256}"
 #define SF_EXPRESSION_SHA256 "{eq.expression_sha256}"
 """
     rhs = _function(
@@ -495,15 +494,16 @@ def emit(equation=None, out_dir=None, scenes=SCENES, command="python -m codegen 
 def header_hashes(c_text: str) -> dict:
     """The provenance hashes recorded in a generated file's header (empty if absent).
 
-    >>> header_hashes(' *   file sha256:       ab12\\n * Emitter sha256:      cd34\\n')
-    {'file': 'ab12', 'emitter': 'cd34'}
+    Only content hashes are recorded (of the expression and of the emitter): the JSON file's own
+    bytes change with its provenance block on every derivation run, the equation does not.
+
+    >>> header_hashes(' *   expression sha256: ab12  (of)\\n * Emitter sha256:      cd34\\n')
+    {'expression': 'ab12', 'emitter': 'cd34'}
     """
     out = {}
     for line in c_text.splitlines()[:20]:
         s = line.strip(" *")
-        if s.startswith("file sha256:"):
-            out["file"] = s.split(":", 1)[1].strip()
-        elif s.startswith("expression sha256:"):
+        if s.startswith("expression sha256:"):
             out["expression"] = s.split(":", 1)[1].split()[0]
         elif s.startswith("Emitter sha256:"):
             out["emitter"] = s.split(":", 1)[1].strip()

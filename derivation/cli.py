@@ -86,7 +86,10 @@ def _load_integrands(spec):
         source = str(path.resolve().relative_to(artifacts.ROOT))
     except ValueError:
         source = str(path)
-    return doc, source, artifacts.sha256_bytes(path.read_bytes())
+    # hash what the integrands say, not the file's bytes: its provenance block (run times)
+    # changes on every derivation run, and must not invalidate the coefficient cache
+    content = {k: v for k, v in doc.items() if k != "provenance"}
+    return doc, source, artifacts.sha256_json(content)
 
 
 def _options(args):

@@ -239,9 +239,9 @@ def test_generated_files_header_and_emit_command(eq_path, tmp_path):
     text = paths[0].read_text()
     import hashlib
     sha = hashlib.sha256(Path(eq_path).read_bytes()).hexdigest()
-    assert "DO NOT EDIT" in text and sha in text and 'SF_SCENE "full"' in text
+    assert "DO NOT EDIT" in text and sha not in text and 'SF_SCENE "full"' in text
     assert "eq. (amplitude shear)" in text and "eq. (linearised about quasisteady)" in text
-    assert emit.header_hashes(text) == {"file": sha, "emitter": emit.emitter_sha256(),
+    assert emit.header_hashes(text) == {"emitter": emit.emitter_sha256(),
                                         "expression": emit.expression_sha256(eq_path)}
     # deterministic: emitting twice gives the same bytes
     again = emit.emit(eq_path, tmp_path / "again", scenes=("full",))[0].read_text()
