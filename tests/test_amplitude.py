@@ -146,9 +146,8 @@ def test_coefficients_match_the_appendix_quadratures_numerically(derived):
 
 def test_coefficients_match_the_printed_values(derived):
     """eq. (coefficients): each printed component agrees to within half a unit of its last digit."""
-    printed = {"alpha": ("-451.038", "-327.599"), "beta": ("-517.974", "353.952"),
-               "gamma": ("7.34480", "5.34285"), "xi_par": ("0.0493226", "0.0172294"),
-               "xi_perp": ("0.0181937", "-0.0040939")}
+    from fixtures.paper_values import PRINTED
+    printed = {k: v for k, v in PRINTED.items() if v[1] is not None}
     vals = _values(IT.integrands_document(derived.numbers, shear=True), 30)
     with mp.workdps(30):
         for n, (re_, im_) in printed.items():

@@ -10,18 +10,8 @@ from derivation import coefficients as C
 from derivation import reference, trees
 from derivation.artifacts import GENERATED
 
-# The paper's printed values (eq. coefficients and Section 3), reference only.
-PAPER = {
-    "Fc": ("37.695", None), "omega": ("191.26", None),
-    "alpha": ("-451.038", "-327.599"), "beta": ("-517.974", "353.952"),
-    "gamma": ("7.34480", "5.34285"),
-    "xi_par": ("0.0493226", "0.0172294"), "xi_perp": ("0.0181937", "-0.0040939"),
-}
-
-
-def sig(text):
-    """Significant digits of a printed decimal."""
-    return len(text.lstrip("-").replace(".", "").lstrip("0"))
+from fixtures.paper_values import PRINTED as PAPER  # noqa: E402
+from fixtures.paper_values import significant_digits as sig  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -13,13 +13,9 @@ from dynamics import runs
 from dynamics.coefficients import DEFAULT_PATH, from_dict, load
 
 HERE = Path(__file__).resolve().parent
-PAPER = {"values": {
-    "alpha": {"re": "-451.038", "im": "-327.599", "digits": 6},
-    "beta": {"re": "-517.974", "im": "353.952", "digits": 6},
-    "gamma": {"re": "7.34480", "im": "5.34285", "digits": 6},
-    "xi_par": {"re": "0.0493226", "im": "0.0172294", "digits": 6},
-    "xi_perp": {"re": "0.0181937", "im": "-0.0040939", "digits": 5},
-}}
+from fixtures.paper_values import coefficients_document  # noqa: E402
+
+PAPER = coefficients_document()
 
 
 @pytest.fixture(scope="module")
