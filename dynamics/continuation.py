@@ -17,7 +17,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.optimize import brentq
 
 from . import closed_forms as cf
 from . import ellipse
@@ -117,6 +116,41 @@ class _System:
         bp = np.linalg.det(np.vstack([DF, t]))
         return z, t, t[4], bp
 
+
+
+def bracketed_root(f, a, b, rtol=4e-16, maxiter=200):
+    """A root of f in [a, b], where f(a) and f(b) differ in sign (Illinois false position).
+
+    Quadratic-like convergence where f is smooth, never leaves the bracket; a few lines here
+    keep SciPy out of the runtime dependencies.
+
+    >>> round(bracketed_root(lambda x: x * x - 2.0, 0.0, 2.0), 15)
+    1.414213562373095
+    """
+    fa, fb = f(a), f(b)
+    if fa == 0:
+        return a
+    if fb == 0:
+        return b
+    if (fa > 0) == (fb > 0):
+        raise ValueError("bracketed_root: f(a) and f(b) must differ in sign")
+    side = 0
+    for _ in range(maxiter):
+        x = b - fb * (b - a) / (fb - fa)
+        fx = f(x)
+        if fx == 0 or abs(b - a) <= rtol * max(abs(a), abs(b)):
+            return x
+        if (fx > 0) == (fb > 0):
+            b, fb = x, fx
+            if side == 1:
+                fa /= 2      # Illinois: halve the stale end so both ends of the bracket move
+            side = 1
+        else:
+            a, fa = x, fx
+            if side == -1:
+                fb /= 2
+            side = -1
+    return x
 
 def _locate(sys, z0, t0, h_hi, test_index, f_lo, f_hi, tol=1e-13):
     """Regula falsi (Illinois) in h in (0, h_hi) for a sign change of test ``test_index``."""
@@ -240,7 +274,7 @@ def trivial_branch(c, lam, G=1.0):
             return float(np.max(np.linalg.eigvals(L).real))
         r = np.array([re_max(x) for x in lam])
         for i in np.nonzero(np.sign(r[1:]) != np.sign(r[:-1]))[0]:
-            x = brentq(re_max, lam[i], lam[i + 1], xtol=1e-20, rtol=1e-15, maxiter=200)
+            x = bracketed_root(re_max, lam[i], lam[i + 1])
             br.special.append(SpecialPoint(f"hopf ({name})", x, np.zeros(2, complex), 0.0))
     if br.special:
         # the Hopf points join the samples, so that stability changes exactly there
