@@ -142,7 +142,7 @@ def _derive(shear, prog) -> dict:
         expansion.orders(shear)
     with prog.stage("O(eps^1/2) and O(eps) solutions"):
         from . import solutions
-        solutions.leading(shear)
+        leading = solutions.leading(shear)
         first_forcing = solutions.first_order_forcing(shear)
         first = solutions.first_order(shear)
     with prog.stage("O(eps^3/2) fundamental forcing"):
@@ -159,7 +159,7 @@ def _derive(shear, prog) -> dict:
     with prog.stage("amplitude equation (coefficients identified, structure checked)"):
         from . import amplitude
         res = amplitude.amplitude_equation(fundamental, shear=shear, sc=sc)
-    return {"shear": shear, "first_order_forcing": first_forcing, "first_order": first,
+    return {"shear": shear, "leading": leading, "first_order_forcing": first_forcing, "first_order": first,
             "fundamental": fundamental, "operator": op, "adjoint": ap, "correspondence": corr,
             "secularity": sc, "amplitude": res}
 

@@ -1,23 +1,46 @@
 """generated/derivation.tex: a readable LaTeX account of the derivation as computed.
 
-Every displayed formula is printed from the SymPy objects the derivation produced (nothing is
-typed in): the O(eps) forcing R(2)..R(5) and tip forcing by origin (WW, GW, GG, chi), the O(eps)
-particular solution, the O(eps^3/2) fundamental harmonics f(2..4), h, the adjoint problem and
-the secularity condition derived from the Lagrange identity, the amplitude equation before and
-after rescaling (eqs. amplitude W, amplitude shear), and the coefficient quadratures.
+Every displayed formula from the O(eps^1/2) solution on is printed from the SymPy objects the
+derivation produced (nothing is typed in); only the model statement of section 1 is the input as
+coded in :mod:`derivation.model`. Sections follow the paper's Appendix A: model; O(eps^1/2)
+solution (eqs. sol 1/2, sol 1/2 G); O(eps) forcing R(2..5) by origin WW, GW, GG and the
+particular solution (eqs. sol1 WW ... F1 GW GG); O(eps^3/2) fundamental harmonics fbar, Delta f,
+h (eqs. f W, f new, h forcing); adjoint problem and secularity condition (eqs. adjoint def,
+solvability) as derived by integration by parts; the amplitude equation (eqs. amplitude W,
+amplitude shear); the coefficient quadratures (eqs. alpha beta gamma quad, xi quad).
 
-Printing: varphi -> \\varphi, varphic -> \\varphi^*, adjoint -> \\phi, adjointc -> \\phi^*,
-ell -> \\ell_c, derivatives as primes (up to three) or ^{(k)}, values at the ends as f'(1);
-W_x, Wc_x -> W_x, W_x^*, dW_x -> dW_x/dT. Output is deterministic (terms in SymPy's order).
+Printed form, and why it is provably the derived expression:
+
+* **harmonics + c.c.** A real field u = sum_n E^n u_n (E = e^{i omega tau}, u_{-n} = conj(u_n)) is
+  printed as sum_{n>0} E^n u_n + u_0/2 + c.c.: the E^0 part is printed *halved* (the paper's
+  convention for real steady terms, e.g. R(2,GG) = g^2/4 s ell_c' e_z + c.c.). :func:`cc_parts`
+  checks u_{-n} = conj(u_n) and conj(u_0) = u_0 and raises otherwise.
+* **W-monomial groups.** Each harmonic of a vector (or scalar) is decomposed exactly as
+  sum_k S_k(W) a_k(s) over a catalogue of structures S_k (W.W, |W|^2, W x W*, e_z x W,
+  e_x (e_x.W), ...): a linear system with rational matrix solved exactly; a decomposition is
+  accepted only if it reproduces every component, otherwise the components are listed.
+* Every printed object is a :class:`Display` whose :meth:`Display.expr` rebuilds the SymPy
+  expression from exactly the pieces printed; :func:`document` compares it with the derived
+  expression (``expand(printed - derived) == 0``) and raises if they differ, and the tests check
+  the same (tests/test_latex.py).
+
+Notation: fields at s are printed without the argument (varphi' = varphi'(s)), integration
+variables are the paper's p (outer) and q (inner), products f f* of a field derivative with its
+conjugate at the same point print as |f|^2. Output is deterministic (no dict or hash order).
 """
 from __future__ import annotations
 
+import re
+from dataclasses import dataclass
+
 import sympy as sp
+from sympy.core.function import AppliedUndef
 from sympy.printing.latex import LatexPrinter
 
 _FIELD_TEX = {"varphi": r"\varphi", "varphic": r"\varphi^{*}", "adjoint": r"\phi",
               "adjointc": r"\phi^{*}", "ell": r"\ell_c", "psi": r"\psi",
               "r": "r", "r_x": "r_x", "r_y": "r_y"}
+_CONJ_FIELD = {"varphi": "varphic", "adjoint": "adjointc"}
 _SYMBOL_TEX = {"W_x": "W_x", "W_y": "W_y", "Wc_x": "W_x^{*}", "Wc_y": "W_y^{*}",
                "dW_x": r"\frac{dW_x}{dT}", "dW_y": r"\frac{dW_y}{dT}",
                "dWc_x": r"\frac{dW_x^{*}}{dT}", "dWc_y": r"\frac{dW_y^{*}}{dT}",
@@ -31,46 +54,102 @@ def _primes(k):
     return "'" * k if k <= 3 else "^{(%d)}" % k
 
 
+def _field_of(e):
+    """(name, k, arg) for a field, its s-derivative or a Subs of one; else None."""
+    if isinstance(e, AppliedUndef) and e.func.__name__ in _FIELD_TEX and len(e.args) == 1:
+        return e.func.__name__, 0, e.args[0]
+    if isinstance(e, sp.Derivative):
+        f = e.expr
+        if (isinstance(f, AppliedUndef) and f.func.__name__ in _FIELD_TEX and len(f.args) == 1
+                and all(v == f.args[0] for v in e.variables)):
+            return f.func.__name__, e.derivative_count, f.args[0]
+    if isinstance(e, sp.Subs):
+        inner, (var,), (pt,) = e.args
+        m = _field_of(inner)
+        if m is not None and m[2] == var:
+            return m[0], m[1], pt
+    return None
+
+
 class DerivationPrinter(LatexPrinter):
     """sympy.latex with the paper's notation for the fields and amplitude symbols."""
+
+    _abs_names: dict = {}
 
     def _field(self, name, k, arg):
         base = _FIELD_TEX.get(name, name)
         if k and base.endswith("^{*}"):
             base = "{%s}" % base
-        return "%s%s(%s)" % (base, _primes(k), self._print(arg))
+        s = sp.Symbol("s", real=True)
+        where = "" if arg == s else "(%s)" % self._print(arg)
+        return "%s%s%s" % (base, _primes(k), where)
 
     def _print_Function(self, expr, exp=None):
-        name = expr.func.__name__
-        if name in _FIELD_TEX and len(expr.args) == 1:
-            out = self._field(name, 0, expr.args[0])
-            return out if exp is None else r"\left[%s\right]^{%s}" % (out, exp)
+        m = _field_of(expr)
+        if m is not None:
+            out = self._field(*m)
+            return out if exp is None else "{%s}^{%s}" % (out, exp)
         return super()._print_Function(expr, exp)
 
     def _print_Derivative(self, expr):
-        f = expr.expr
-        if (isinstance(f, sp.core.function.AppliedUndef) and f.func.__name__ in _FIELD_TEX
-                and len(f.args) == 1 and all(v == f.args[0] for v in expr.variables)):
-            return self._field(f.func.__name__, expr.derivative_count, f.args[0])
+        m = _field_of(expr)
+        if m is not None:
+            return self._field(*m)
         return super()._print_Derivative(expr)
 
     def _print_Subs(self, expr):
-        inner, (var,), (pt,) = expr.args
-        if isinstance(inner, sp.Derivative):
-            f = inner.expr
-            if (isinstance(f, sp.core.function.AppliedUndef) and f.func.__name__ in _FIELD_TEX
-                    and f.args == (var,)):
-                return self._field(f.func.__name__, inner.derivative_count, pt)
+        m = _field_of(expr)
+        if m is not None:
+            return self._field(*m)
         return super()._print_Subs(expr)
 
     def _print_Pow(self, expr):
         b, e = expr.args
-        if e.is_Integer and e > 0 and (isinstance(b, (sp.Derivative, sp.Subs))
-                                       or isinstance(b, sp.core.function.AppliedUndef)):
-            return r"\left[%s\right]^{%s}" % (self._print(b), self._print(e))
+        if b == sp.Symbol("E") and e.is_Integer:
+            return r"e^{%si\omega\tau}" % ("" if e == 1 else "-" if e == -1 else self._print(e))
+        if e.is_Integer and e > 0 and _field_of(b) is not None:
+            return "{%s}^{%s}" % (self._print(b), self._print(e))
         return super()._print_Pow(expr)
 
+    def _print_Integral(self, expr):
+        body = expr.function
+        lims = list(expr.limits)
+        head = "".join(r"\int_{%s}^{%s}" % (self._print(lo), self._print(hi))
+                       for _, lo, hi in reversed(lims))
+        tail = "".join(r"\,d%s" % self._print(v) for v, _, _ in lims)
+        return "%s %s%s" % (head, self._print(body), tail)
+
+    def _print_Mul(self, expr):
+        # f * conj(f) at the same point prints as |f|^2 (pure notation, no algebra)
+        facs = list(expr.args)
+        pairs = []
+        for a in facs:
+            m = _field_of(a)
+            if m is not None and m[0] in _CONJ_FIELD:
+                for b in facs:
+                    mb = _field_of(b)
+                    if mb == (_CONJ_FIELD[m[0]], m[1], m[2]) and b not in [x for pr in pairs for x in pr]:
+                        pairs.append((a, b))
+                        break
+        if not pairs:
+            return super()._print_Mul(expr)
+        rest = list(facs)
+        for a, b in pairs:
+            rest.remove(a)
+            rest.remove(b)
+        subs = []
+        for a, b in pairs:
+            name, k, arg = _field_of(a)
+            key = "zabs%d" % len(self._abs_names)
+            tex_ = "|%s|^{2}" % self._field(name, k, arg)
+            self._abs_names = dict(self._abs_names)
+            self._abs_names[key] = tex_
+            subs.append(sp.Symbol(key))
+        return self._print(sp.Mul(*rest, *subs, evaluate=True))
+
     def _print_Symbol(self, expr, style="plain"):
+        if expr.name in self._abs_names:
+            return self._abs_names[expr.name]
         if expr.name in _SYMBOL_TEX:
             return _SYMBOL_TEX[expr.name]
         return super()._print_Symbol(expr, style=style)
@@ -81,168 +160,702 @@ def tex(expr) -> str:
 
     >>> from derivation.symbols import varphi, varphic, s, fd
     >>> tex(fd(varphi, 2, s) * fd(varphic, 1, 1))
-    "\\\\varphi''(s) {\\\\varphi^{*}}'(1)"
+    "\\\\varphi'' {\\\\varphi^{*}}'(1)"
+    >>> tex(fd(varphi, 1, s) * fd(varphic, 1, s) * 3)
+    "3 |\\\\varphi'|^{2}"
     """
     return DerivationPrinter({"order": "lex"}).doprint(sp.sympify(expr))
 
 
-def _lines(lhs, expr, per_line=1):
-    """align* rows ``lhs = t1 + t2 ...`` with one top-level term per row."""
-    terms = list(sp.Add.make_args(sp.sympify(expr))) if expr != 0 else [sp.Integer(0)]
-    terms = sorted(terms, key=sp.default_sort_key)
-    rows = []
-    for i, term in enumerate(terms):
-        body = tex(term)
-        if i == 0:
-            rows.append(f"{lhs} &= {body}")
-        else:
-            sign = "" if body.startswith("-") else "+ "
-            rows.append(f"&\\quad {sign}{body}")
-    return " \\\\\n".join(rows)
+# --- harmonics + c.c. -------------------------------------------------------------------------
+def _is_zero(e):
+    from .symbols import vanishes
+    e = sp.expand(e)
+    return e == 0 or vanishes(e)
 
 
-def _vector_block(name, vec):
-    out = []
-    for comp, x in zip("xyz", vec):
-        if sp.sympify(x) != 0:
-            out.append(_lines(f"{name}_{comp}", x))
-    if not out:
-        out.append(f"{name} &= 0")
-    return "\\begin{align*}\n" + " \\\\\n".join(out) + "\n\\end{align*}\n"
+def cc_parts(expr) -> dict:
+    """{n >= 0: X_n} with expr = sum_n E^n X_n + c.c., X_0 = half the (real) E^0 part.
 
+    Raises ValueError if the E^-n coefficient is not conj of the E^n one or E^0 is not real.
 
-def _scalar_block(name, x):
-    return "\\begin{align*}\n" + _lines(name, x) + "\n\\end{align*}\n"
-
-
-def _origin_part(expr, origin):
-    """Terms of a fundamental-harmonic component of the given origin (see :func:`document`)."""
-    from .symbols import chi, dW_x, dW_y, g, w_degree
-    out = []
-    for term in sp.Add.make_args(sp.expand(expr)):
-        if term == 0:
+    >>> from derivation.symbols import E, W_x, Wc_x, g
+    >>> cc_parts(3*W_x*E + 3*Wc_x/E + g)
+    {0: g/2, 1: 3*W_x}
+    """
+    from .symbols import conj, harmonics
+    h = harmonics(sp.expand(expr))
+    out = {}
+    for n in sorted(h):
+        if n < 0:
+            if not _is_zero(h[n] - conj(h.get(-n, sp.Integer(0)))):
+                raise ValueError(f"E^{n} coefficient is not the conjugate of the E^{-n} one")
             continue
-        if term.has(dW_x, dW_y):
-            kind = "dT"
-        elif term.has(chi):
-            kind = "chi"
-        elif term.has(g):
-            kind = "GGW"
-        elif w_degree(term) == 3:
-            kind = "WWW"
+        if n == 0:
+            if not _is_zero(h[0] - conj(h[0])):
+                raise ValueError("E^0 part is not real")
+            out[0] = sp.expand(h[0] / 2)
         else:
-            raise ValueError(f"fundamental forcing term of unknown origin: {term}")
-        if kind == origin:
-            out.append(term)
-    return sp.Add(*out)
+            if -n not in h and not _is_zero(h[n]):
+                raise ValueError(f"E^{n} term has no conjugate partner")
+            out[n] = h[n]
+    return {n: x for n, x in out.items() if x != 0}
+
+
+# --- structures (W-monomial groups) -----------------------------------------------------------
+@dataclass(frozen=True)
+class Structure:
+    """A vector (or scalar: 1-tuple) polynomial in the amplitude symbols with its LaTeX."""
+    tex: str
+    value: tuple
+
+
+def _catalogue(kind):
+    from .symbols import W_x, W_y, Wc_x, Wc_y, dW_x, dW_y
+    one = sp.Integer(1)
+    zero = sp.Integer(0)
+    W = (W_x, W_y, zero)
+    Wc = (Wc_x, Wc_y, zero)
+    dW = (dW_x, dW_y, zero)
+    ez_x = lambda v: (-v[1], v[0], zero)  # noqa: E731
+    bW = r"\mathbf{W}"
+    scal = [("", one), (r"(%s\cdot%s)" % (bW, bW), W_x**2 + W_y**2), (r"|%s|^{2}" % bW, W_x * Wc_x + W_y * Wc_y)]
+    axes = [(r"(\mathbf{e}_x\cdot%s)" % bW, W_x), (r"(\mathbf{e}_y\cdot%s)" % bW, W_y)]
+    if kind == "scalar":
+        return [Structure(t, (v,)) for t, v in scal + axes]
+    unit = {"x": (one, zero, zero), "y": (zero, one, zero), "z": (zero, zero, one)}
+    out = [Structure(r"%s\times%s^{*}" % (bW, bW), (zero, zero, W_x * Wc_y - W_y * Wc_x))]
+    out += [Structure(r"\mathbf{e}_z%s" % t, tuple(v * u for u in unit["z"])) for t, v in scal + axes[:1]]
+    out.append(Structure(r"\mathbf{e}_x\times%s" % bW, (zero, zero, W_y)))
+    vecs = [(r"\frac{d%s}{dT}" % bW, dW), (r"\mathbf{e}_z\times\frac{d%s}{dT}" % bW, ez_x(dW)),
+            (bW, W), (r"%s^{*}" % bW, Wc), (r"\mathbf{e}_z\times%s" % bW, ez_x(W)),
+            (r"\mathbf{e}_z\times%s^{*}" % bW, ez_x(Wc))]
+    for vt, vv in vecs:
+        for st, sv in scal:
+            out.append(Structure(vt + st, tuple(sv * x for x in vv)))
+    for ax in "xy":
+        out.append(Structure(r"\mathbf{e}_%s" % ax, unit[ax]))
+    for st, sv in axes:       # the deflection is along e_x: (e_x.W) structures first
+        for ax in "xyz":
+            out.append(Structure(r"\mathbf{e}_%s%s" % (ax, st), tuple(sv * u for u in unit[ax])))
+    return out
+
+
+def _wsyms():
+    from .symbols import W_x, W_y, Wc_x, Wc_y, dW_x, dW_y, dWc_x, dWc_y
+    return (W_x, W_y, Wc_x, Wc_y, dW_x, dW_y, dWc_x, dWc_y)
+
+
+def _table(vec):
+    """{(component, W-monomial): coefficient} of a vector of expressions polynomial in W."""
+    ws = set(_wsyms())
+    out = {}
+    for i, x in enumerate(vec):
+        for term in sp.Add.make_args(sp.expand(x)):
+            if term == 0:
+                continue
+            mono, coeff = sp.Integer(1), sp.Integer(1)
+            for f in sp.Mul.make_args(term):
+                if f.as_base_exp()[0] in ws:
+                    mono *= f
+                else:
+                    coeff *= f
+            out[(i, mono)] = out.get((i, mono), 0) + coeff
+    return {k: v for k, v in out.items() if v != 0}
+
+
+def _solve(vec, cands):
+    """Exact coefficients a_k with vec = sum a_k S_k over an independent subset of ``cands``
+    (greedy in catalogue order), or None."""
+    tab = _table(vec)
+    if not tab:
+        return []
+    keys = sorted(tab, key=lambda k: (k[0], sp.default_sort_key(k[1])))
+    support = set(keys)
+    ctabs = [{k: v for k, v in _table(c.value).items()} for c in cands]
+    for restrict in (True, False):
+        chosen, cols = [], []
+        for c, ct in zip(cands, ctabs):
+            if not ct or (restrict and not set(ct) <= support):
+                continue
+            if not restrict and not (set(ct) & support):
+                continue
+            trial = cols + [[ct.get(k, 0) for k in keys]]
+            if set(ct) - support:
+                continue
+            if sp.Matrix(trial).T.rank() == len(trial):
+                chosen.append(c)
+                cols = trial
+        if not chosen:
+            continue
+        M = sp.Matrix(cols).T                      # rows: keys, cols: structures
+        rows = []
+        for r in range(M.rows):
+            if sp.Matrix([M.row(i) for i in rows + [r]]).rank() == len(rows) + 1:
+                rows.append(r)
+            if len(rows) == M.cols:
+                break
+        if len(rows) < M.cols:
+            continue
+        sq = sp.Matrix([M.row(i) for i in rows])
+        rhs = sp.Matrix([tab[keys[i]] for i in rows])
+        a = sq.inv() * rhs
+        if all(sp.expand(sum(M[r, j] * a[j] for j in range(M.cols)) - tab[keys[r]]) == 0
+               for r in range(M.rows)):
+            return [(c, sp.expand(a[j])) for j, c in enumerate(chosen) if sp.expand(a[j]) != 0]
+    return None
+
+
+# --- display objects --------------------------------------------------------------------------
+_CONST_BASES = None
+
+
+def _const_bases():
+    global _CONST_BASES
+    if _CONST_BASES is None:
+        from .amplitude import G, alpha, beta, dF, gamma, xi_par, xi_perp
+        from .symbols import Fc, c, chi, g, omega
+        _CONST_BASES = (sp.I, c, g, chi, omega, Fc, alpha, beta, gamma, xi_par, xi_perp, dF, G)
+    return _CONST_BASES
+
+
+def _common_factor(terms):
+    """Common constant factor (rational content, powers of i, c, g, chi, omega, Fc) of terms."""
+    if not terms:
+        return sp.Integer(1)
+    content, _ = sp.Add(*terms).primitive()
+    bases = _const_bases()
+    mins = None
+    for t in terms:
+        pw = {}
+        for f in sp.Mul.make_args(t):
+            b, e = (sp.I, sp.Integer(1)) if f == sp.I else f.as_base_exp()
+            if b in bases and e.is_Integer and e > 0:
+                pw[b] = int(e)
+        mins = pw if mins is None else {b: min(e, pw[b]) for b, e in mins.items() if b in pw}
+    common = content * sp.Mul(*[b**e for b, e in sorted(mins.items(), key=lambda kv: str(kv[0]))])
+    if all(t.could_extract_minus_sign() for t in terms):
+        common = -common
+    return common
+
+
+@dataclass
+class Piece:
+    """One printed term: E^n * factor * structure * (sum of inner terms)."""
+    n: int
+    structure: Structure | None
+    factor: sp.Expr
+    inner: tuple
+
+    def expr(self):
+        from .symbols import E
+        sv = self.structure.value if self.structure is not None else (sp.Integer(1),)
+        k = E**self.n * self.factor * sp.Add(*self.inner)
+        return tuple(k * x for x in sv)
+
+
+@dataclass
+class Display:
+    """A field printed as its pieces (+ c.c. if ``cc``); ``dim`` 1 (scalar) or 3 (vector)."""
+    pieces: list
+    cc: bool
+    dim: int
+
+    def expr(self):
+        from .symbols import conj
+        tot = [sp.Integer(0)] * self.dim
+        for pc in self.pieces:
+            v = pc.expr()
+            if len(v) == 1 and self.dim == 3:
+                raise ValueError("scalar piece in a vector display")
+            for i, x in enumerate(v):
+                tot[i] += x
+        if self.cc:
+            tot = [x + conj(x) for x in tot]
+        return tuple(tot)
+
+
+def _split_factor(term):
+    consts, rest = [], []
+    bases = _const_bases()
+    for f in sp.Mul.make_args(term):
+        if f.is_number or f.as_base_exp()[0] in bases:
+            consts.append(f)
+        else:
+            rest.append(f)
+    return sp.Mul(*consts), sp.Mul(*rest)
+
+
+def _pieces(n, coeff, structure):
+    terms = [t for t in sp.Add.make_args(sp.expand(coeff)) if t != 0]
+    if not terms:
+        return []
+    common = _common_factor(terms)
+    inner = sorted((sp.expand(t / common) for t in terms), key=sp.default_sort_key)
+    if len(inner) == 1:
+        k, rest = _split_factor(inner[0])
+        common, inner = common * k, [rest]
+    return [Piece(n, structure, common, tuple(inner))]
+
+
+def display(value, cc=True, kind=None) -> Display:
+    """Decompose a derived scalar or vector (E-form if ``cc``) into printed pieces; checks that
+    the pieces rebuild ``value`` exactly."""
+    vec = tuple(value) if isinstance(value, tuple) else (value,)
+    dim = len(vec)
+    kind = kind or ("scalar" if dim == 1 else "vector")
+    cands = _catalogue(kind) if not isinstance(kind, list) else kind
+    if cc:
+        per = [cc_parts(x) for x in vec]
+        ns = sorted({n for d in per for n in d}, reverse=True)
+        harm = [(n, tuple(d.get(n, sp.Integer(0)) for d in per)) for n in ns]
+    else:
+        harm = [(0, tuple(sp.expand(x) for x in vec))]
+    pieces = []
+    for n, hv in harm:
+        sol = _solve(hv, cands)
+        if sol is None:     # no structure fits: list the components
+            if dim == 1:
+                pieces += _pieces(n, hv[0], None)
+            else:
+                for i, ax in enumerate("xyz"):
+                    u = tuple(sp.Integer(1 if j == i else 0) for j in range(3))
+                    pieces += _pieces(n, hv[i], Structure(r"\mathbf{e}_%s" % ax, u))
+            continue
+        for st, a in sol:
+            pieces += _pieces(n, a, st)
+    d = Display(pieces, cc, dim)
+    back = d.expr()
+    if any(sp.expand(x - y) != 0 for x, y in zip(back, vec)):
+        if not all(_is_zero(x - y) for x, y in zip(back, vec)):
+            raise AssertionError("printed form does not rebuild the derived expression")
+    return d
+
+
+# --- layout -----------------------------------------------------------------------------------
+_WIDTH = 78
+
+
+def _width(s):
+    """Rough printed width of a LaTeX math string (in characters of a text line)."""
+    s = re.sub(r"\\(left|right|Bigl|Bigr|bigl|bigr|,|;|quad|qquad|mathbf|mathcal|text)\b", "", s)
+    s = re.sub(r"\\frac\{([^{}]*)\}\{([^{}]*)\}", lambda m: "x" * max(len(m.group(1)), len(m.group(2))), s)
+    s = re.sub(r"\^\{[^{}]*\}", "xx", s)
+    s = re.sub(r"_\{[^{}]*\}", "x", s)
+    s = re.sub(r"\\[a-zA-Z]+", "x", s)
+    s = re.sub(r"[{}^_ ]", "", s)
+    return len(s) * 0.85
+
+
+def _signed(t, first):
+    if t.startswith("-"):
+        return "- " + t[1:].lstrip()
+    return t if first else "+ " + t
+
+
+def _piece_chunks(pc, first):
+    from .symbols import E
+    head = []
+    f = pc.factor
+    inner = [tex(t) for t in pc.inner]
+    if f == -1:
+        head.append("-")
+    elif f != 1:
+        head.append(tex(f))
+    if pc.n:
+        head.append(tex(E**pc.n))
+    if pc.structure is not None and pc.structure.tex:
+        head.append(pc.structure.tex)
+    h = " ".join(head)
+    if len(inner) == 1 and inner[0] == "1":
+        body = h if h not in ("", "-") else h + "1"
+        return [_signed(body, first)]
+    if len(inner) == 1:
+        return [_signed((h + " " + inner[0]).strip(), first)]
+    chunks = []
+    for i, t in enumerate(inner):
+        chunks.append(_signed(t, i == 0))
+    chunks[0] = _signed((h + r" \Bigl[" + chunks[0]).strip(), first)
+    chunks[-1] = chunks[-1] + r" \Bigr]"
+    return chunks
+
+
+def _rows(lhs, chunks, width=_WIDTH):
+    """align* rows: ``lhs &= chunk chunk ...``, breaking between chunks."""
+    rows, cur, w = [], [], _width(lhs) + 3
+    lim = width
+    for ch in chunks:
+        cw = _width(ch)
+        if cur and w + cw > lim:
+            rows.append(" ".join(cur))
+            cur, w = [], 8
+        cur.append(ch)
+        w += cw
+    rows.append(" ".join(cur))
+    out = [f"{lhs} &= {rows[0]}"]
+    out += [r"&\qquad " + r for r in rows[1:]]
+    return " \\\\\n".join(out)
+
+
+def display_rows(lhs, d: Display):
+    """align* rows of a :class:`Display`."""
+    chunks = []
+    for i, pc in enumerate(d.pieces):
+        chunks += _piece_chunks(pc, i == 0)
+    if not chunks:
+        chunks = [r"\mathbf{0}" if d.dim == 3 else "0"]
+    elif d.cc:
+        chunks.append(r"+ \text{c.c.}")
+    return _rows(lhs, chunks)
+
+
+def _align(rows):
+    return "\\begin{align*}\n" + " \\\\[2pt]\n".join(rows) + "\n\\end{align*}\n"
+
+
+def _sum_rows(lhs, expr):
+    """Rows for a plain (non c.c.) scalar sum, one chunk per term."""
+    terms = sorted(sp.Add.make_args(sp.expand(expr)), key=sp.default_sort_key)
+    chunks = [_signed(tex(t), i == 0) for i, t in enumerate(terms)] or ["0"]
+    return _rows(lhs, chunks)
+
+
+# --- the document -----------------------------------------------------------------------------
+class _Doc:
+    def __init__(self):
+        self.parts = []
+        self.checked = 0
+
+    def add(self, s):
+        self.parts.append(s)
+
+    def field(self, rows, lhs, value, cc=True, kind=None):
+        d = display(value, cc=cc, kind=kind)
+        self.checked += 1
+        if not d.pieces and rows and rows[-1].endswith(("&= 0", r"&= \mathbf{0}")):
+            # several zero fields in a row: one line "A = B = 0"
+            prev = rows.pop()
+            head, zero = prev.rsplit(" &= ", 1)
+            rows.append("%s = %s &= %s" % (head, lhs, r"\mathbf{0}" if d.dim == 3 else zero))
+        else:
+            rows.append(display_rows(lhs, d))
+        return d
+
+
+_PREAMBLE = r"""\documentclass[10pt]{article}
+\usepackage{amsmath,amssymb}
+\usepackage[margin=2cm]{geometry}
+\allowdisplaybreaks
+\setlength{\parindent}{0pt}\setlength{\parskip}{4pt}
+\begin{document}
+"""
+
+_MODEL = r"""\section{Model and expansion}
+Input of the derivation (as coded in \texttt{derivation/model.py}, \texttt{expansion.py}): the
+problem of the paper's eqs.~(pdes transformed)--(bcs tip transformed) with the drag law $(\mathsf{I}-c\,\mathbf{t}\mathbf{t})$
+($c$ kept symbolic; the paper has $c=\tfrac12$),
+\begin{gather*}
+\mathbf{r}_s=\mathbf{t},\quad
+\mathbf{F}_s-(\mathsf{I}-c\,\mathbf{t}\mathbf{t})\cdot(\mathbf{r}_\tau+\epsilon\mathbf{r}_T)
+=-\epsilon^{1/2}(\mathsf{I}-c\,\mathbf{t}\mathbf{t})\cdot g z\,\mathbf{e}_x,\quad
+\mathbf{M}_s+\mathbf{t}\times\mathbf{F}=\mathbf{0},\quad \mathbf{M}=\mathbf{t}\times\mathbf{t}_s,
+\quad \mathbf{t}\cdot\mathbf{t}=1,\\
+\mathbf{r}=\mathbf{0},\ \mathbf{t}=\mathbf{e}_z \ (s=0);\qquad
+\mathbf{F}=-(\mathcal{F}_c+\epsilon\chi)\mathbf{t},\ \mathbf{M}=\mathbf{0}\ (s=1),
+\end{gather*}
+expanded about $\mathbf{r}=s\mathbf{e}_z$, $\mathbf{F}=-\mathcal{F}_c\mathbf{e}_z$ in powers of
+$\epsilon^{1/2}$ (eq.~wna expansions), with $\mathcal{G}=\epsilon^{1/2}g$, $\mathcal{F}=\mathcal{F}_c
++\epsilon\chi$ and $\partial_t\to\partial_\tau+\epsilon\,\partial_T$. Fields:
+$\varphi$ (eq.~phi def text, $\varphi(1)=1$), its conjugate $\varphi^*$, $\ell_c$ (eq.~lc
+problem), the adjoint $\phi$ (eq.~adjoint def, $\phi(0)=1$).
+
+\textbf{How to read the formulas.} Everything below is printed from the SymPy objects of the
+derivation, and each printed form was checked to expand to exactly the derived expression
+(%(checked)s displays checked when this file was written). A real quantity $u=\sum_n
+u_n e^{in\omega\tau}$ is printed as $\sum_{n>0}u_n e^{in\omega\tau}+\tfrac12 u_0+\text{c.c.}$:
+the steady ($n=0$) part is printed \emph{halved}, so that adding its conjugate restores it (the
+paper's convention for real steady terms; where the paper writes one member of a conjugate pair
+of steady terms instead, our $\tfrac12u_0$ differs from its printed term but is equal after
+adding c.c.). Fields at $s$ omit the argument ($\varphi'=\varphi'(s)$); $p$, $q$ are integration
+variables; $|f|^2=f f^*$. Terms are grouped by the amplitude structure
+($\mathbf{W}\cdot\mathbf{W}$, $|\mathbf{W}|^2$, $\mathbf{W}\times\mathbf{W}^*$,
+$\mathbf{e}_x\cdot\mathbf{W}$, \dots), found by exact linear algebra; where no structure fits,
+components are listed along $\mathbf{e}_x,\mathbf{e}_y,\mathbf{e}_z$.
+"""
+
+
+def _fields_rows(doc, name, sub, flds, sup):
+    rows = []
+    for key, lab in (("r", r"\mathbf{r}"), ("t", r"\mathbf{t}"), ("F", r"\mathbf{F}"), ("M", r"\mathbf{M}")):
+        doc.field(rows, "%s_{%s}^{%s}" % (lab, sub, sup), getattr(flds, key))
+    return rows
 
 
 def document(record: dict) -> str:
     """The LaTeX document from the derivation record assembled by :mod:`derivation.derive`.
 
-    ``record`` keys: "shear" (bool), "first_order_forcing", "first_order" (by origin),
-    "fundamental" (f2, f3, f4, h), "adjoint" (secularity.AdjointProblem), "correspondence",
-    "secularity" (secularity.SecularityCondition), "amplitude" (amplitude.AmplitudeResult).
+    ``record`` keys: "shear" (bool), "leading" (O(eps^1/2) parts, optional),
+    "first_order_forcing", "first_order" (by origin), "fundamental" (f2, f3, f4, h, fbar,
+    Delta_f), "adjoint" (secularity.AdjointProblem), "correspondence", "secularity"
+    (secularity.SecularityCondition), "amplitude" (amplitude.AmplitudeResult).
+    Raises AssertionError if a printed form does not rebuild the derived expression.
     """
-    from .symbols import s
     shear = record["shear"]
-    parts = []
-    add = parts.append
-    add("\\documentclass[10pt]{article}\n\\usepackage{amsmath,amssymb}\n"
-        "\\usepackage[margin=2cm]{geometry}\n\\allowdisplaybreaks\n\\begin{document}\n")
-    add("\\section*{Derivation of the amplitude equation%s}\n" % ("" if shear else " (shear-free, $g=0$)"))
-    add("Generated by \\texttt{python -m derivation derive}; every formula below is printed from "
-        "the SymPy objects of the derivation. Notation: $E = e^{i\\omega\\tau}$, "
-        "$c$ is the drag anisotropy of $(\\mathsf{I} - c\\,\\mathbf{t}\\mathbf{t})$ (the paper's $c=1/2$), "
-        "fields are given by components $x, y, z$.\n\n")
+    doc = _Doc()
+    add = doc.add
+    body = []
+    badd = body.append
 
-    add("\\subsection*{$O(\\epsilon)$ forcing by origin}\n")
+    # O(eps^1/2)
+    lead = record.get("leading")
+    if lead is not None:
+        badd("\\section{The $O(\\epsilon^{1/2})$ problem: whirling and steady deflection}\n")
+        badd("Solution of the $O(\\epsilon^{1/2})$ problem (eqs.~sol 1/2, sol 1/2 G), checked by "
+             "substitution.\n")
+        rows = _fields_rows(doc, "1/2", "1/2", lead["W"], "W")
+        badd(_align(rows))
+        if "G" in lead:
+            rows = []
+            for key, lab in (("r", r"\mathbf{r}"), ("t", r"\mathbf{t}"), ("F", r"\mathbf{F}"), ("M", r"\mathbf{M}")):
+                doc.field(rows, "%s_{1/2}^{G}" % lab, getattr(lead["G"], key))
+            badd(_align(rows))
+
+    # O(eps)
+    badd("\\section{The $O(\\epsilon)$ problem}\n\\subsection{Forcing by origin}\n")
+    badd("Forcing of the force balance ($\\boldsymbol{\\mathcal{R}}^{(2)}$), moment balance "
+         "($\\boldsymbol{\\mathcal{R}}^{(3)}$), constitutive relation ($\\boldsymbol{\\mathcal{R}}^{(4)}$), "
+         "constraint ($\\mathcal{R}^{(5)}$) and tip condition, split by origin (eq.~R2 decompositions).\n")
     for part, frc in record["first_order_forcing"].items():
-        add(f"\\paragraph{{{part}}}\n")
+        rows = []
         for label in ("R2", "R3", "R4"):
-            add(_vector_block("\\mathcal{R}^{(%s,%s)}" % (label[1], part), frc[label]))
-        add(_scalar_block("\\mathcal{R}^{(5,%s)}" % part, frc["R5"]))
-        add(_vector_block("\\text{tip}^{(%s)}" % part, frc["tip"]))
-
-    add("\\subsection*{$O(\\epsilon)$ particular solution by origin}\n")
+            doc.field(rows, "\\boldsymbol{\\mathcal{R}}^{(%s,%s)}" % (label[1], _origin(part)), frc[label])
+        doc.field(rows, "\\mathcal{R}^{(5,%s)}" % _origin(part), frc["R5"])
+        if any(sp.sympify(x) != 0 for x in frc["tip"]):
+            doc.field(rows, "(\\mathbf{F}_1+\\mathcal{F}_c\\mathbf{t}_1)^{(%s)}(1)" % _origin(part), frc["tip"])
+        badd("\\paragraph{%s}\n" % _origin_text(part) + _align(rows))
+    badd("\\subsection{Particular solution}\nAll parts are vertical (eqs.~sol1 WW, t1 GW GG, r1 GW GG, "
+         "M1 GW GG, F1 GW GG).\n")
     for part, sol in record["first_order"].items():
-        add(f"\\paragraph{{{part}}}\n")
-        for name in ("r", "t", "F", "M"):
-            add(_vector_block("\\mathbf{%s}_1^{%s}" % (name, part), getattr(sol, name)))
+        rows = _fields_rows(doc, "1", "1", sol, _origin(part))
+        badd("\\paragraph{%s}\n" % _origin_text(part) + _align(rows))
 
-    add("\\subsection*{$O(\\epsilon^{3/2})$ fundamental harmonics by origin}\n")
-    add("Coefficients of $e^{i\\omega\\tau}$ of the forcing (eqs. fk def, h forcing), split by origin: "
-        "slow-time derivative, $\\chi$ (follower-force increment), $WWW$ (cubic in the whirling), "
-        "$GGW$ (quadratic in the shear).\n")
+    # O(eps^3/2)
     fund = record["fundamental"]
-    for origin in ("dT", "chi", "WWW", "GGW"):
-        blocks = []
-        for k in ("f2", "f3", "f4", "h"):
-            vec = tuple(_origin_part(x, origin) for x in fund[k])
-            if any(x != 0 for x in vec):
-                lab = {"dT": "T", "chi": "\\chi"}.get(origin, origin)
-                blocks.append(_vector_block(("f^{(%s,%s)}" % (k[1], lab)) if k != "h" else "h^{(%s)}" % lab, vec))
-        if blocks:
-            add("\\paragraph{%s}\n" % {"dT": "$d/dT$", "chi": "$\\chi$"}.get(origin, origin))
-            add("".join(blocks))
+    badd("\\section{The $O(\\epsilon^{3/2})$ problem: fundamental harmonics}\n")
+    badd("Coefficients of $e^{i\\omega\\tau}$ of the forcing, $\\boldsymbol{\\mathcal{S}}^{(k)}="
+         "\\{e^{i\\omega\\tau}\\mathbf{f}^{(k)}+\\text{c.c.}\\}+\\text{n.s.t.}$ (eq.~fk def) and of the "
+         "tip condition, $\\mathbf{h}$ (eq.~h forcing); %s These are single harmonics: no c.c.\n"
+         % ("split as $\\mathbf{f}^{(k)}=\\bar{\\mathbf{f}}^{(k)}+g^2\\Delta\\mathbf{f}^{(k)}$ (eq.~f decomp)."
+            if shear else "with $g=0$, $\\mathbf{f}^{(k)}=\\bar{\\mathbf{f}}^{(k)}$."))
+    rows = []
+    for k in ("f2", "f3", "f4"):
+        doc.field(rows, "\\bar{\\mathbf{f}}^{(%s)}" % k[1], fund["fbar"][k], cc=False)
+    doc.field(rows, "\\mathbf{h}", fund["h"], cc=False)
+    badd("\\subsection{Shear-free part $\\bar{\\mathbf{f}}^{(k)}$ (eq.~f W) and tip forcing}\n" + _align(rows))
+    if fund.get("Delta_f"):
+        rows = []
+        for k in ("f2", "f3", "f4"):
+            doc.field(rows, "\\Delta\\mathbf{f}^{(%s)}" % k[1], fund["Delta_f"][k], cc=False)
+        if any(sp.sympify(x) != 0 for x in fund["Delta_f"]["h"]):
+            doc.field(rows, "\\Delta\\mathbf{h}", fund["Delta_f"]["h"], cc=False)
+        badd("\\subsection{Shear-induced part $\\Delta\\mathbf{f}^{(k)}$ (eq.~f new)}\n" + _align(rows))
 
+    # adjoint and secularity
+    badd(_adjoint_section(record))
+
+    # amplitude equation
+    badd(_amplitude_section(doc, record))
+    badd(_coefficient_section(record))
+
+    add(_PREAMBLE)
+    add("\\title{Derivation of the amplitude equation%s}\\date{}\\maketitle\n"
+        % ("" if shear else " (shear-free, $g=0$)"))
+    add(_MODEL % {"checked": doc.checked})
+    add("".join(body))
+    add("\\end{document}\n")
+    return "".join(doc.parts)
+
+
+def _origin(part):
+    return {"chi": "\\chi"}.get(part, part)
+
+
+def _origin_text(part):
+    return {"WW": "$WW$: whirling self-interaction", "GW": "$GW$: deflection--whirling",
+            "GG": "$GG$: deflection self-interaction",
+            "chi": "$\\chi$: follower-force increment"}.get(part, part)
+
+
+def _adjoint_section(record):
+    from .symbols import s
     ap = record["adjoint"]
-    add("\\subsection*{Adjoint problem (Lagrange identity)}\n")
-    add("Eliminating $\\mathbf{t}, \\mathbf{F}, \\mathbf{M}$ from the horizontal $O(\\epsilon^{1/2})$ "
-        "operator gives, for each horizontal component,\n")
+    out = ["\\section{Adjoint problem and secularity condition}\n"]
+    out.append("Eliminating $\\mathbf{t}, \\mathbf{F}, \\mathbf{M}$ from the horizontal operator "
+               "(the same at every order) gives, per horizontal component,\n")
     op = ap.operator
-    add("\\begin{align*}\nL[r] &= %s\n\\end{align*}\n" % tex(op.apply(sp.Function("r")(s))))
-    add("Integrating $\\int_0^1\\psi L[r]\\,ds$ by parts gives the adjoint operator and the concomitant\n")
-    add("\\begin{align*}\nL^*[\\psi] &= %s, \\\\\n" % tex(ap.ode))
-    add("\\int_0^1 \\psi L[r]\\,ds - \\int_0^1 r L^*[\\psi]\\,ds &= %s.\n\\end{align*}\n"
-        % tex(ap.identity.boundary))
-    add("The boundary values of $r$ left free by its boundary conditions, $%s$, must drop out, which "
-        "requires\n" % ", ".join(tex(v) for v in ap.free_values))
-    add("\\begin{align*}\n" + " \\\\\n".join(f"{tex(k)} &= {tex(v)}" for k, v in
-                                           sorted(ap.bcs.items(), key=lambda kv: str(kv[0])))
-        + ".\n\\end{align*}\n")
-    add("With $\\psi = {\\phi^*}'$ and $\\phi$ the paper's adjoint "
-        "($\\phi''''+\\mathcal{F}_c\\phi''-i\\omega\\phi=0$, $\\phi'(0)=\\phi''(0)=\\phi(1)="
-        "\\phi'''(1)+\\mathcal{F}_c\\phi'(1)=0$, $\\phi(0)=1$), the residuals of the adjoint equation "
-        "and boundary conditions reduce to %s.\n\n" % ", ".join(
-            "$%s$" % tex(v) for v in [record["correspondence"].ode_residual]
-            + list(record["correspondence"].bc_residuals.values())))
-
+    out.append(_align([_sum_rows("L[r]", op.apply(sp.Function("r")(s)))]))
+    out.append("Integrating $\\int_0^1\\psi\\, L[r]\\,ds$ by parts gives the adjoint operator and the "
+               "concomitant (boundary terms):\n")
+    out.append(_align([_sum_rows("L^*[\\psi]", ap.ode),
+                       _sum_rows("\\int_0^1 (\\psi L[r] - r L^*[\\psi])\\,ds", ap.identity.boundary)]))
+    out.append("The boundary values of $r$ left free by its boundary conditions, $%s$, must drop out, "
+               "which requires\n" % ", ".join(tex(v) for v in ap.free_values))
+    out.append("\\begin{gather*}\n" + ",\\quad ".join(f"{tex(k)} = {tex(v)}" for k, v in
+                                                    sorted(ap.bcs.items(), key=lambda kv: str(kv[0])))
+               + ".\n\\end{gather*}\n")
+    corr = record["correspondence"]
+    res = [corr.ode_residual] + [corr.bc_residuals[k] for k in sorted(corr.bc_residuals, key=str)]
+    out.append("With $\\psi = {\\phi^*}'$ and $\\phi$ the paper's adjoint (eq.~adjoint def: "
+               "$\\phi''''+\\mathcal{F}_c\\phi''-i\\omega\\phi=0$, $\\phi'(0)=\\phi''(0)=\\phi(1)="
+               "\\phi'''(1)+\\mathcal{F}_c\\phi'(1)=0$, $\\phi(0)=1$) the residuals of the adjoint "
+               "equation and its boundary conditions reduce to %s.\n\n"
+               % ", ".join("$%s$" % tex(v) for v in res))
     sc = record["secularity"]
-    add("\\subsection*{Secularity condition}\n")
-    add("For forcing $f^{(1)}, \\dots, f^{(4)}$ and tip forcing $h$ (component $j = x, y$):\n")
+    out.append("\\subsection*{Secularity condition}\nFor forcing $\\mathbf{f}^{(1)},\\dots,"
+               "\\mathbf{f}^{(4)}$ (of eqs.~(a)--(d)) and tip forcing $\\mathbf{h}$, component by "
+               "component:\n")
+    rows = []
     for j, comp in enumerate("xy"):
         integrand = sum((K * sp.Symbol("f%d_%s" % (k, "xy"[i])) for (k, i), K in sc.kernel[j].items()),
                         sp.Integer(0))
         tip = sum((c * sp.Symbol("h_" + "xy"[i]) for i, c in sc.tip[j].items()), sp.Integer(0))
-        add("\\begin{align*}\n0 &= \\int_0^1 \\Big(%s\\Big)\\,ds %s %s\n\\end{align*}\n"
-            % (tex(integrand), "" if tex(tip).startswith("-") else "+", tex(tip)))
+        ends = sum((c * sp.Symbol("f%d_%s" % (k, "xy"[i])) for (k, i, n, a), c in sc.ends[j].items()),
+                   sp.Integer(0))
+        extra = "" if ends == 0 else " + \\text{(ends: } %s)" % tex(ends)
+        t = tex(tip)
+        rows.append("0 &= \\int_0^1 \\Bigl(%s\\Bigr)\\,ds %s %s%s"
+                    % (_subscripts(tex(integrand)), "" if t.startswith("-") else "+",
+                       _subscripts(t), extra))
+    out.append(_align(rows))
+    vec = _vector_form(sc)
+    if vec is not None:
+        out.append("In vector form (read off from the two components above; cf.~eq.~solvability):\n"
+                   + _align([vec]))
+    return "".join(out)
 
+
+def _subscripts(t):
+    # f2_x -> f^{(2)}_x, h_x -> h_x
+    t = re.sub(r"f_\{(\d) ([xy])\}", r"f^{(\1)}_{\2}", t)
+    return re.sub(r"h_\{([xy])\}", r"h_{\1}", t)
+
+
+def _vector_form(sc):
+    """The vector form int (K2 f2 - K3 e_z x f3 - K4 e_z x f4) + K1 f1 ... = -tip h, if the kernels
+    have that structure (x kernel of f_k,y = -(y kernel of f_k,x) etc.), else None."""
+    k0, k1 = sc.kernel
+    terms = []
+    for k in (1, 2, 3, 4):
+        a, b = k0.get((k, 0), 0), k1.get((k, 1), 0)
+        cx, cy = k0.get((k, 1), 0), k1.get((k, 0), 0)
+        if a != 0 or b != 0:
+            if sp.expand(a - b) != 0 or cx != 0 or cy != 0:
+                return None
+            terms.append("%s\\,\\mathbf{f}^{(%d)}" % (_paren(tex(a)), k))
+        elif cx != 0 or cy != 0:
+            # x: cx f_y, y: cy f_x; e_z x f = (-f_y, f_x): need cy == -cx, term = cy (e_z x f)
+            if sp.expand(cx + cy) != 0:
+                return None
+            terms.append("%s\\,\\mathbf{e}_z\\times\\mathbf{f}^{(%d)}" % (_paren(tex(cy)), k))
+    t0, t1 = sc.tip
+    if set(t0) != {0} or set(t1) != {1} or sp.expand(t0[0] - t1[1]) != 0 or any(sc.ends):
+        return None
+    body = " + ".join(terms).replace("+ -", "- ")
+    return "\\int_0^1 \\Bigl(%s\\Bigr)\\,ds &= %s\\,\\mathbf{h}" % (body, _paren(tex(-t0[0])))
+
+
+def _paren(t):
+    t = t.strip()
+    if t.startswith("-"):
+        return "-" + t[1:].strip()
+    return t
+
+
+def _amplitude_section(doc, record):
     res = record["amplitude"]
-    from .amplitude import alpha, beta, dF, gamma, xi_par, xi_perp
-    from .symbols import chi, g
-    group = lambda e: sp.collect(sp.expand(e), [alpha, beta, gamma, xi_par, xi_perp, chi, g, dF])  # noqa: E731
-    add("\\subsection*{Amplitude equation}\n")
-    for j, comp in enumerate("xy"):
-        add(_scalar_block("\\frac{dW_%s}{dT}" % comp, group(res.equation_W[j])))
-    add("Rescaled with $\\mathbf{A} = \\epsilon^{1/2}\\mathbf{W}$, $t = T/\\epsilon$, "
-        "$\\Delta\\mathcal{F} = \\epsilon\\chi$, $\\mathcal{G} = \\epsilon^{1/2} g$:\n")
-    for j, comp in enumerate("xy"):
-        add(_scalar_block("\\frac{dA_%s}{dt}" % comp, group(res.equation_A[j])))
+    out = ["\\section{Amplitude equation}\n"]
+    out.append("Inserting $\\mathbf{f}^{(k)}$, $\\mathbf{h}$ into the secularity condition and "
+               "collecting by amplitude monomial (the cubic terms are checked to have the structure "
+               "$\\alpha\\mathbf{W}^*(\\mathbf{W}\\cdot\\mathbf{W})+\\beta\\mathbf{W}|\\mathbf{W}|^2$; "
+               "eq.~amplitude W):\n")
+    cat = _catalogue("vector")
+    order = [r"\mathbf{W}^{*}(\mathbf{W}\cdot\mathbf{W})", r"\mathbf{W}|\mathbf{W}|^{2}",
+             r"\mathbf{e}_x(\mathbf{e}_x\cdot\mathbf{W})", r"\mathbf{e}_y(\mathbf{e}_y\cdot\mathbf{W})",
+             r"\mathbf{W}"]
+    if not record["shear"]:     # isotropic: gamma chi W, not its e_x and e_y parts
+        order = order[:2] + order[4:] + order[2:4]
+    cands = [next(c for c in cat if c.tex == t) for t in order]
+    rows = []
+    vecW = tuple(res.equation_W) + (sp.Integer(0),)
+    d = display(vecW, cc=False, kind=cands)
+    doc.checked += 1
+    rows.append(display_rows("\\frac{d\\mathbf{W}}{dT}", d))
+    out.append(_align(rows))
+    out.append("Rescaled with $\\mathbf{A} = \\epsilon^{1/2}\\mathbf{W}$, $t = T/\\epsilon$, "
+               "$\\Delta\\mathcal{F} = \\epsilon\\chi$, $\\mathcal{G} = \\epsilon^{1/2} g$ "
+               "(eq.~amplitude shear):\n")
+    from .amplitude import A_x, A_y, Ac_x, Ac_y
+    from .symbols import W_x, W_y, Wc_x, Wc_y
+    toW = {A_x: W_x, A_y: W_y, Ac_x: Wc_x, Ac_y: Wc_y}
+    vecA = tuple(sp.sympify(x).xreplace(toW) for x in res.equation_A) + (sp.Integer(0),)
+    dA = display(vecA, cc=False, kind=cands)
+    doc.checked += 1
+    rowsA = display_rows("\\frac{d\\mathbf{A}}{dt}", dA)
+    rowsA = rowsA.replace(r"\mathbf{W}", r"\mathbf{A}")
+    out.append(_align([rowsA]))
+    return "".join(out)
 
-    add("\\subsection*{Coefficient quadratures}\n")
+
+def _coefficient_section(record):
+    res = record["amplitude"]
+    from .secularity import adjointc
+    from .symbols import s
+    out = ["\\section{Coefficient quadratures}\n"]
+    out.append("As derived (eqs.~alpha beta gamma quad, xi quad), grouped by the adjoint factor "
+               "${\\phi^*}^{(k)}$; every integral is over $s\\in[0,1]$:\n")
     labels = {"Lambda": "\\Lambda", "Lambda_alpha": "\\Lambda\\alpha", "Lambda_beta": "\\Lambda\\beta",
               "Lambda_gamma": "\\Lambda\\gamma", "mLambda_xi_par": "-\\Lambda\\xi^{\\parallel}",
               "mLambda_xi_perp": "-\\Lambda\\xi^{\\perp}"}
+    adj = [adjointc(s)] + [sp.Derivative(adjointc(s), (s, k)) for k in (1, 2, 3)]
     for key, q in res.coefficients.items():
-        add("\\begin{align*}\n%s &= \\int_0^1 \\Big(" % labels[key])
-        terms = sorted(sp.Add.make_args(sp.expand(q.integrand)), key=sp.default_sort_key)
-        add(" \\\\\n&\\qquad ".join(("" if i == 0 or tex(t).startswith("-") else "+ ") + tex(t)
-                                     for i, t in enumerate(terms)))
-        add("\\Big)\\,ds")
+        groups = {}
+        for term in sp.Add.make_args(sp.expand(q.integrand)):
+            if term == 0:
+                continue
+            hit = [a for a in adj if term.has(a) and _power_in(term, a) == 1]
+            a = hit[0] if hit else sp.Integer(1)
+            groups.setdefault(a, []).append(sp.expand(term / a))
+        chunks = []
+        first = True
+        for a in adj + [sp.Integer(1)]:
+            if a not in groups:
+                continue
+            terms = groups[a]
+            common = _common_factor(terms)
+            inner = sorted((sp.expand(t / common) for t in terms), key=sp.default_sort_key)
+            pre = "" if common == 1 else ("-" if common == -1 else tex(common))
+            head = pre + " \\int_0^1 " + ("" if a == 1 else tex(a))
+            if len(inner) == 1:
+                chunks.append(_signed(head + " " + tex(inner[0]) + "\\,ds", first))
+            else:
+                cs = [_signed(tex(t), i == 0) for i, t in enumerate(inner)]
+                cs[0] = _signed(head + " \\Bigl[" + cs[0], first)
+                cs[-1] += " \\Bigr]\\,ds"
+                chunks += cs
+            first = False
         if q.boundary != 0:
-            b = tex(q.boundary)
-            add(" %s %s" % ("" if b.startswith("-") else "+", b))
-        add("\n\\end{align*}\n")
-    add("\\end{document}\n")
-    return "".join(parts)
+            chunks.append(_signed(tex(q.boundary), False))
+        out.append(_align([_rows(labels[key], chunks)]))
+        # the printed grouping is the integrand exactly
+        back = sum((a * sp.Add(*ts) for a, ts in groups.items()), sp.Integer(0))
+        if sp.expand(back - q.integrand) != 0:
+            raise AssertionError(f"printed quadrature {key} differs from the derived one")
+    return "".join(out)
+
+
+def _power_in(term, a):
+    for f in sp.Mul.make_args(term):
+        b, e = f.as_base_exp()
+        if b == a:
+            return e
+    return 0

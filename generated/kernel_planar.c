@@ -3,10 +3,9 @@
  * GENERATED FILE -- DO NOT EDIT. Regenerate with: python -m codegen emit
  *
  * Source:  amplitude_equation.json
- *   file sha256:       052d53f3cc2eb9b6799d5a0efba7ed7a56d8964b069eb8f1aab28d06818c39c2
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      7eb54e2bce324a6eb77633cb35ecd9d377708c30c31639986ffd47d27dc84a25
+ * Emitter sha256:      a1997e3fe1afa14919f63bc1f4e846adee074ee3f809b4d0a1d0149d34183c7a
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian
@@ -19,7 +18,7 @@
 #define SF_SCENE "planar"
 #define SF_DIM 2
 #define SF_NPAR 12
-#define SF_SOURCE_SHA256 "052d53f3cc2eb9b6799d5a0efba7ed7a56d8964b069eb8f1aab28d06818c39c2"
+#define SF_SOURCE_SHA256 "e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8"
 #define SF_EXPRESSION_SHA256 "e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8"
 
 /* eq. (amplitude shear): dy = f(y; p), components Re dA_x/dt, Im dA_x/dt */

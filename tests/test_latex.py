@@ -126,7 +126,7 @@ def test_document_has_no_negative_harmonics(docs):
 
 
 def test_document_shear_content(docs):
-    assert r"\Delta\mathbf{f}^{(2)}" in docs[True] and r"\Delta\mathbf{f}" not in docs[False]
+    assert r"\Delta\mathbf{f}^{(2)}" in docs[True] and r"\Delta\mathbf{f}^{(2)}" not in docs[False]
     assert r"\xi^{\parallel}" in docs[True] and r"\xi^{\parallel}" not in docs[False]
 
 
