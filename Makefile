@@ -13,17 +13,17 @@ DIGITS  ?= 50
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet -e '.[test,balls]'
 	touch $@
 
 $(BSTAMP): $(STAMP)
-	$(PY) -m pip install --quiet -e '.[test,bench]'
+	$(PY) -m pip install --quiet -e '.[test,balls,bench]'
 	touch $@
 
 env: $(STAMP)
 
 derive: $(STAMP)
-	$(PY) -m derivation all --digits $(DIGITS)
+	$(PY) -m derivation all --digits $(DIGITS) --prove
 	$(PY) -m codegen emit
 
 test: $(STAMP)

@@ -58,6 +58,8 @@ def _parser():
                        help="closed-form exponential quadrature (default) or mpmath.quad")
         c.add_argument("--out", default=None, help="output folder (default generated/)")
         c.add_argument("--json", action="store_true", help="print the JSON document instead of a table")
+        c.add_argument("--prove", action="store_true",
+                       help="prove the verified digits with ball arithmetic (python-flint)")
     sub.add_parser("derive", help="symbolic derivation (writes generated/integrands.json)", add_help=False)
     d = sub.add_parser("drag-table", help="markdown table of the coefficients against the drag c")
     d.add_argument("--drags", default="0,0.3,0.5", help="comma-separated drag values c")
@@ -199,7 +201,7 @@ def coefficients_main(args):
     code = _code_hash()
     key_inputs = {"digits": req["digits"], "drag": str(req["drag"]), "names": req["names"],
                   "only": req["only"], "shear_free": req["shear_free"], "route": req["route"],
-                  "integrands_sha256": req["sha"], "code": code}
+                  "integrands_sha256": req["sha"], "code": code, "prove": bool(args.prove)}
     key = artifacts.sha256_json(key_inputs)
     cache_path = req["out"] / "cache" / f"coefficients-{key[:24]}.json"
     doc = artifacts.read_json(cache_path)
@@ -208,13 +210,33 @@ def coefficients_main(args):
         result = compute(req["names"], req["digits"], req["drag"], req["doc"],
                          shear_free=req["shear_free"], route=req["route"])
         doc = _document(req, result, code)
+        if args.prove:
+            doc["provenance"]["proof"] = _proof(result, req)
         artifacts.atomic_write_json(cache_path, doc)
     artifacts.atomic_write_json(req["out"] / "coefficients.json", doc)
     if args.json:
         sys.stdout.write(json.dumps(doc, indent=1, sort_keys=True) + "\n")
     else:
         _print_table(doc, cache_path if cached else None)
+        proof = doc["provenance"].get("proof")
+        if proof:
+            least = min(v["proven"] for v in proof["values"].values())
+            verdict = "every printed digit proven" if proof["ok"] else "PROOF FAILED"
+            sys.stdout.write(f"(ball arithmetic, python-flint: {verdict}; at least {least} "
+                             f"digits proven for every value)\n")
+    if args.prove and not doc["provenance"]["proof"]["ok"]:
+        sys.stderr.write("error: ball arithmetic does not prove the reported digits\n")
+        return 1
     return 0
+
+
+def _proof(result, req):
+    """The third rung of the verification ladder: rigorous enclosures of every reported value."""
+    try:
+        from . import balls
+    except ImportError as exc:
+        raise UsageError(f"--prove needs python-flint (pip install -e '.[balls]'): {exc}") from None
+    return balls.proof_record(result, req["doc"], req["drag"])
 
 
 def _short(text, n):

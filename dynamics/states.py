@@ -19,11 +19,6 @@ from . import closed_forms as cf
 # ---------------------------------------------------------------------------------------------
 # the equations
 # ---------------------------------------------------------------------------------------------
-def _cx(c):
-    return (complex(c.alpha), complex(c.beta), complex(c.gamma), complex(c.xi_par),
-            complex(c.xi_perp))
-
-
 def to_real(A):
     """(A_x, A_y) complex -> (Re A_x, Im A_x, Re A_y, Im A_y)."""
     A = np.asarray(A, dtype=complex)
@@ -36,6 +31,31 @@ def to_complex(y):
     return np.stack([y[..., 0] + 1j * y[..., 1], y[..., 2] + 1j * y[..., 3]], axis=-1)
 
 
+_KERNEL = None
+
+
+def _kernel():
+    """The compiled kernel (codegen), generated from the derived amplitude equation.
+
+    The dynamics evaluates eq. (amplitude shear) and its linearisation only through this kernel,
+    so the states, their stability and the initial-value runs all rest on the derived equation;
+    tests/fixtures/amplitude_numpy.py keeps a hand-typed numpy transcription as the cross-check.
+    """
+    global _KERNEL
+    if _KERNEL is None:
+        from codegen.kernel import Kernel
+        _KERNEL = Kernel("full")
+    return _KERNEL
+
+
+def _params(c, dF, G):
+    """Kernel parameter vector (alpha_r, alpha_i, ..., xi_perp_i, dF, G) of any object carrying
+    the five coefficients as attributes (loaded or perturbed sets alike)."""
+    p = [part for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp")
+         for z in (complex(getattr(c, n)),) for part in (z.real, z.imag)]
+    return np.array(p + [float(dF), float(G)], dtype=np.float64)
+
+
 def steady_residual(A, nu, dF, G, c):
     """Left side of eq. (amplitude steady) (complex, shape (2,)):
 
@@ -43,28 +63,13 @@ def steady_residual(A, nu, dF, G, c):
 
     With nu = 0 this is the right side of eq. (amplitude shear).
     """
-    a, b, g, xp, xq = _cx(c)
-    A = np.asarray(A, dtype=complex)
-    AA = A[0] * A[0] + A[1] * A[1]
-    nA = (A[0] * A[0].conjugate() + A[1] * A[1].conjugate()).real
-    lin = np.array([g * dF - xp * G * G - 1j * nu, g * dF - xq * G * G - 1j * nu])
-    return a * np.conj(A) * AA + b * A * nA + lin * A
+    y = _kernel().steady_residual(np.asarray(A, dtype=complex), float(nu), _params(c, dF, G))
+    return to_complex(y)
 
 
 def rhs(A, dF, G, c):
     """dA/dt of eq. (amplitude shear) (complex, shape (2,))."""
     return steady_residual(A, 0.0, dF, G, c)
-
-
-def _real_block(M, N):
-    """Real 4x4 matrix of the map a -> M a + N a^* in the ordering of :func:`to_real`."""
-    J = np.empty((4, 4))
-    for i in range(2):
-        for j in range(2):
-            m, n = M[i, j], N[i, j]
-            J[2 * i:2 * i + 2, 2 * j:2 * j + 2] = [[m.real + n.real, -m.imag + n.imag],
-                                                   [m.imag + n.imag, m.real - n.real]]
-    return J
 
 
 def linearisation(A, nu, dF, G, c):
@@ -75,15 +80,7 @@ def linearisation(A, nu, dF, G, c):
 
     It is also the Jacobian of :func:`steady_residual` with respect to (Re A, Im A).
     """
-    a, b, g, xp, xq = _cx(c)
-    A = np.asarray(A, dtype=complex)
-    Ac = np.conj(A)
-    nA = float(np.sum(np.abs(A) ** 2))
-    AA = A[0] * A[0] + A[1] * A[1]
-    M = 2 * a * np.outer(Ac, A) + b * np.outer(A, Ac)
-    M += np.diag([b * nA - 1j * nu + g * dF - xp * G * G, b * nA - 1j * nu + g * dF - xq * G * G])
-    N = a * AA * np.eye(2) + b * np.outer(A, A)
-    return _real_block(M, N)
+    return _kernel().linearisation(np.asarray(A, dtype=complex), float(nu), _params(c, dF, G))
 
 
 def goldstone_vector(A):
@@ -143,12 +140,14 @@ def solve(A0, nu0, dF, G, c, fix=None, tol=1e-15, maxit=50):
     """Newton's method for eq. (amplitude steady) from the guess (A0, nu0); returns (A, nu).
 
     ``fix``: component whose imaginary part is pinned (default: the larger of |A0_x|, |A0_y|).
-    Converged when the step is below ``tol`` relative to |(A, nu)|.
+    Converged when the step is below ``tol`` relative to |(A, nu)|, or when steps below 1e-11
+    relative stop shrinking (the rounding floor of an ill-conditioned Jacobian).
     """
     A0 = np.asarray(A0, dtype=complex)
     if fix is None:
         fix = int(np.argmax(np.abs(A0)))
     x = pack(A0, nu0, fix)
+    prev = np.inf
     for it in range(maxit):
         R, J, _ = newton_system(x, dF, G, c, fix)
         if G == 0:
@@ -161,8 +160,12 @@ def solve(A0, nu0, dF, G, c, fix=None, tol=1e-15, maxit=50):
             except np.linalg.LinAlgError as exc:
                 raise NoConvergence(f"singular Jacobian at dF={dF}, G={G}") from exc
         x = x + dx
-        if np.linalg.norm(dx) <= tol * max(np.linalg.norm(x), 1e-300):
+        step, size = np.linalg.norm(dx), max(np.linalg.norm(x), 1e-300)
+        # converged, or (near a bifurcation, where J is ill-conditioned) the steps have stopped
+        # shrinking at a rounding floor far below any digit the caller will print
+        if step <= tol * size or (step <= 1e-11 * size and step >= 0.5 * prev):
             return unpack(x, fix)
+        prev = step
     raise NoConvergence(f"Newton did not converge at dF={dF}, G={G} (last step {np.linalg.norm(dx):.2e})")
 
 

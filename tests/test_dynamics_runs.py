@@ -87,9 +87,11 @@ def test_classify_states(coeffs):
 
 
 def test_kernel_agrees_with_numpy_equations(coeffs, kernel):
-    """The compiled kernel (from the derived equation) and dynamics.states' numpy transcription of
-    eqs. (amplitude shear) and (linearised about quasisteady) agree to rounding."""
-    from dynamics import states as st
+    """The compiled kernel (from the derived equation), which dynamics.states evaluates, and a
+    hand-typed numpy transcription of eqs. (amplitude shear) and (linearised about quasisteady)
+    agree to rounding."""
+    from fixtures import amplitude_numpy as st
+    from dynamics import states
     c = coeffs
     rng = np.random.default_rng(3)
     for _ in range(20):
@@ -100,3 +102,8 @@ def test_kernel_agrees_with_numpy_equations(coeffs, kernel):
         assert np.allclose(kernel.rhs(st.to_real(A), p), f, rtol=0, atol=1e-13 * np.abs(f).max())
         L = st.linearisation(A, nu, dF, G, c)
         assert np.allclose(kernel.linearisation(A, nu, p), L, rtol=0, atol=1e-13 * np.abs(L).max())
+        assert np.allclose(states.linearisation(A, nu, dF, G, c), L, rtol=0,
+                           atol=1e-13 * np.abs(L).max())
+        R = st.to_real(st.steady_residual(A, nu, dF, G, c))
+        assert np.allclose(states.to_real(states.steady_residual(A, nu, dF, G, c)), R, rtol=0,
+                           atol=1e-13 * np.abs(R).max())
