@@ -90,7 +90,15 @@ def jitcode_problem(p):
     sub = {se.Symbol(f"x{i}"): y(i) for i in range(4)}
     f = [se.sympify(e).subs(sub) for e in (sp.re(fx), sp.im(fx), sp.re(fy), sp.im(fy))]
     ode = jitcode(f, n=4, verbose=False)
-    ode.compile_C()
+    # JiTCODE builds its module with setuptools in the working directory, where it would read
+    # this project's pyproject.toml: compile from an empty folder instead
+    here = os.getcwd()
+    with tempfile.TemporaryDirectory() as build:
+        os.chdir(build)
+        try:
+            ode.compile_C()
+        finally:
+            os.chdir(here)
     return ode
 
 
