@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.installed-test
 BSTAMP  := $(VENV)/.installed-bench
 DIGITS  ?= 50
 
-.PHONY: derive test bench figures clean-cache env
+.PHONY: derive test bench figures pdf clean-cache env
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,13 @@ bench: $(BSTAMP)
 
 figures: $(STAMP)
 	$(PY) -m dynamics figures --out figures
+
+# optional: typeset the derivation document (needs pdflatex; not part of derive or test)
+pdf:
+	mkdir -p build
+	for f in derivation derivation_shear_free; do \
+	  pdflatex -interaction=nonstopmode -halt-on-error -output-directory=build generated/$$f.tex >/dev/null || exit 1; done
+	@echo "build/derivation.pdf build/derivation_shear_free.pdf"
 
 clean-cache:
 	rm -rf generated/cache generated/lib
