@@ -135,6 +135,24 @@ def _cfmt(z, quantum=None, d=DOUBLE_DIGITS, zero=0.0):
     return ("" if re == "0" else re) + f"{'+' if z.imag > 0 else '-'}{im}i"
 
 
+def _run_digits(att, dF, G, c):
+    """Digits of a run's end state confirmed by a second method: Newton's method on eq.
+    (amplitude steady) started from it must land on the same state (phase aligned)."""
+    from . import states as st
+    if not att.converged:
+        return 0
+    if att.name == "steady deflection":
+        return DOUBLE_DIGITS
+    try:
+        A, nu = st.solve(att.A, att.nu, dF, G, c)
+    except st.NoConvergence:
+        return 0
+    A = A * np.exp(1j * np.angle(np.vdot(A, att.A)))      # the phase is arbitrary: align it
+    scale = float(np.linalg.norm(att.A))
+    err = max(float(np.linalg.norm(A - att.A)) / scale, abs(nu - att.nu) / max(abs(nu), 1e-300))
+    return int(min(DOUBLE_DIGITS, max(0, math.floor(-math.log10(max(err, 1e-300))))))
+
+
 def _rounded(obj, d=DOUBLE_DIGITS):
     """Floats in a JSON-able tree rounded to d significant digits."""
     if isinstance(obj, float):
@@ -224,13 +242,17 @@ def cmd_run(args):
     except FileNotFoundError as exc:        # no generated amplitude equation yet
         raise UsageError(str(exc).replace("\n", " ")) from None
     att, t = runs.run(c, A0, args.dF, args.G, kernel=kernel)
+    d = _run_digits(att, args.dF, args.G, c)
     if args.json:
-        print(json.dumps(_rounded({"dF": args.dF, "G": args.G, "t": t, **att.as_dict()}, 6),
-                         indent=1))
+        print(json.dumps(_rounded({"dF": args.dF, "G": args.G, "t": t, "digits": d,
+                                   **att.as_dict()}, max(d, 1)), indent=1))
     else:
-        A = ", ".join(f"{z.real:.6g}{'+' if z.imag >= 0 else '-'}{abs(z.imag):.6g}i" for z in att.A)
+        n = max(d, 1)
+        A = ", ".join(f"{z.real:.{n}g}{'+' if z.imag >= 0 else '-'}{abs(z.imag):.{n}g}i"
+                      for z in att.A)
         print(f"attractor: {att.name}{'' if att.converged else ' (not converged)'} at t = {t:.4g}")
-        print(f"  A  = ({A})   nu = {att.nu:.6g}   [6 digits shown]")
+        print(f"  A  = ({A})   nu = {att.nu:.{n}g}   [{d} digits verified: end state of the run "
+              "against Newton on eq. (amplitude steady)]")
     return 0
 
 
