@@ -32,7 +32,9 @@ from sympy.printing.c import C99CodePrinter
 
 from derivation import artifacts
 
-SCENES = ("full", "shear_free", "planar")
+from .sources import (SCENES, emitter_sha256, expression_sha256, header_hashes,  # noqa: F401
+                      kernel_path, DEFAULT_EQUATION)
+
 
 #: Parameter vector layout (docs/ARCHITECTURE.md, Kernel API): complex ones as (re, im) pairs.
 PARAMETER_LAYOUT = (("alpha", True), ("beta", True), ("gamma", True), ("xi_par", True),
@@ -42,7 +44,6 @@ NPAR = sum(2 if c else 1 for _, c in PARAMETER_LAYOUT)
 #: Names of the real state components in the generated C (Re/Im of A_x, A_y).
 STATE_NAMES = ("Ax_r", "Ax_i", "Ay_r", "Ay_i")
 
-DEFAULT_EQUATION = artifacts.GENERATED / "amplitude_equation.json"
 
 
 class EquationFormatError(ValueError):
@@ -407,11 +408,6 @@ def _inputs(system, state_src):
     return ins + [(s, f"p[{k}]") for k, s in enumerate(system.params)]
 
 
-def emitter_sha256() -> str:
-    """sha256 of this module's source: a C file from a different emitter is stale."""
-    return artifacts.source_hash(Path(__file__))
-
-
 def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m codegen emit") -> str:
     """The C source (header comment + four functions) of ``scene``."""
     system = build_scene(eq, scene)
@@ -475,10 +471,6 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
     return "\n".join([header, defs, rhs, "", jac, "", lin, "", steady, ""])
 
 
-def kernel_path(scene: str, out_dir=None) -> Path:
-    return Path(out_dir or artifacts.GENERATED) / f"kernel_{scene}.c"
-
-
 def emit(equation=None, out_dir=None, scenes=SCENES, command="python -m codegen emit") -> list:
     """Write ``kernel_<scene>.c`` for each scene (atomically); return the paths written."""
     eq = load_equation(equation)
@@ -489,29 +481,3 @@ def emit(equation=None, out_dir=None, scenes=SCENES, command="python -m codegen 
         artifacts.atomic_write_text(path, text)
         paths.append(path)
     return paths
-
-
-def header_hashes(c_text: str) -> dict:
-    """The provenance hashes recorded in a generated file's header (empty if absent).
-
-    Only content hashes are recorded (of the expression and of the emitter): the JSON file's own
-    bytes change with its provenance block on every derivation run, the equation does not.
-
-    >>> header_hashes(' *   expression sha256: ab12  (of)\\n * Emitter sha256:      cd34\\n')
-    {'expression': 'ab12', 'emitter': 'cd34'}
-    """
-    out = {}
-    for line in c_text.splitlines()[:20]:
-        s = line.strip(" *")
-        if s.startswith("expression sha256:"):
-            out["expression"] = s.split(":", 1)[1].split()[0]
-        elif s.startswith("Emitter sha256:"):
-            out["emitter"] = s.split(":", 1)[1].strip()
-    return out
-
-
-def expression_sha256(path) -> str:
-    """sha256 of the two srepr strings of an amplitude-equation JSON (what the C depends on; the
-    file's provenance fields may change on every derivation run without changing the equation)."""
-    doc = json.loads(Path(path).read_bytes())
-    return hashlib.sha256("\n".join(doc.get("rhs", [])).encode()).hexdigest()

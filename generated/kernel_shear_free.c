@@ -5,7 +5,7 @@
  * Source:  amplitude_equation.json
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      a1997e3fe1afa14919f63bc1f4e846adee074ee3f809b4d0a1d0149d34183c7a
+ * Emitter sha256:      8facb1986348dff2680e98d230704365b63f28a58421424e4ccef5fdedeb018a
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian
