@@ -24,6 +24,7 @@ env: $(STAMP)
 
 derive: $(STAMP)
 	$(PY) -m derivation all --digits $(DIGITS) --prove
+	$(PY) -m derivation derive --shear-free
 	$(PY) -m codegen emit
 
 test: $(STAMP)
