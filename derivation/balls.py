@@ -26,9 +26,9 @@ round outward, so the true value lies in the ball.  The chain, with no unproven 
    ell_c is eq. (ell solution app) in balls (:func:`derivation.deflection.ell_modes`).
 
 3. Quadrature.  The integrand trees (``generated/integrands.json``) are evaluated by exact
-   exponential-polynomial algebra (as :mod:`derivation.expoly` / :class:`derivation.trees.Evaluator`,
-   re-implemented here on acb coefficients with the same exact integer exponent keys, so m = 0 is
-   decided exactly).  The moments J_k(m) = int_0^1 s^k e^(m s) ds are evaluated at the exact
+   exponential-polynomial algebra: :mod:`derivation.expoly` and :class:`derivation.trees.Evaluator`
+   themselves, on a :class:`BallBasis` whose scalar operations are acb ones (the same exact integer
+   exponent keys, so m = 0 is decided exactly; only exactly-zero balls are dropped).  The moments J_k(m) = int_0^1 s^k e^(m s) ds are evaluated at the exact
    midpoint of m (power series with a rigorous tail bound for |m| < 1, the closed form with extra
    bits otherwise) and widened by |m - mid m| sup |J_k'| with J_k' = J_(k+1),
    |J_(k+1)| <= max(1, e^(sup Re m)) / (k + 2).  The drag c is the exact rational.
@@ -52,6 +52,7 @@ from fractions import Fraction
 from mpmath import mp
 
 from . import trees as T
+from .expoly import Basis, ExpPoly
 
 try:  # optional dependency (pyproject extra "balls")
     import flint
@@ -487,46 +488,58 @@ def modes_ball(Fc, omega):
 
 
 # ----------------------------------------------------------------------------------------------
-# exponential polynomials with acb coefficients (exact integer exponent keys)
+# exponential polynomials with acb coefficients: derivation.expoly's algebra on a ball basis
 # ----------------------------------------------------------------------------------------------
-class BallBasis:
-    """Exponent basis values b_i (acb balls) and conjugation map conj(b_i) = sign b_j."""
+def _exact_zero(c):
+    if not isinstance(c, acb):
+        c = acb(c)
+    return c.is_exact() and c.is_zero()
 
-    def __init__(self, values, conj_map):
-        self.values = [acb(v) for v in values]
-        self.conj_map = list(conj_map)
-        self.n = len(self.values)
-        self.zero = (0,) * self.n
-        self._value, self._exp, self._moments = {}, {}, {}
 
-    def unit(self, i, sign=1):
-        key = [0] * self.n
-        key[i] = sign
-        return tuple(key)
+def _ball_sum(xs):
+    total = acb(0)
+    for x in xs:
+        total += x
+    return total
 
-    def value(self, key):
-        v = self._value.get(key)
-        if v is None:
-            v = acb(0)
-            for a, b in zip(key, self.values):
-                if a:
-                    v += a * b
-            self._value[key] = v
-        return v
 
-    def exp1(self, key):
-        v = self._exp.get(key)
-        if v is None:
-            v = self._exp[key] = self.value(key).exp()
-        return v
+class BallBasis(Basis):
+    """Exponent basis values b_i (acb balls) and conjugation map conj(b_i) = sign b_j.
 
-    def conj_key(self, key):
-        out = [0] * self.n
-        for i, a in enumerate(key):
-            if a:
-                j, sign = self.conj_map[i]
-                out[j] += sign * a
-        return tuple(out)
+    The :class:`derivation.expoly.Basis` scalar hooks in ball arithmetic, so
+    :class:`derivation.expoly.ExpPoly` (alias :data:`BallExpPoly`) on this basis has acb
+    coefficients: only exactly-zero balls are dropped, and the moments are :func:`moment_ball`.
+
+    int_0^1 s e^(-s) e^(2 s) ds = int_0^1 s e^s ds = 1, as a ball:
+
+    >>> _need_flint()
+    >>> with flint.ctx.workdps(30):
+    ...     B = BallBasis([acb(1)], [(0, 1)])
+    ...     J = (BallExpPoly(B, {(-1,): [0, 1]}) * BallExpPoly(B, {(2,): [1]})).integral01()
+    ...     print(J.contains(1), J.rad() < 1e-28, type(J).__name__)
+    True True acb
+    """
+
+    number = coerce = scalar = staticmethod(lambda v: acb(v))
+    is_zero = staticmethod(_exact_zero)
+    conj = staticmethod(lambda c: c.conjugate())
+    exp = staticmethod(lambda z: z.exp())
+    fsum = staticmethod(_ball_sum)
+
+    @staticmethod
+    def rational(fr):
+        return acb(fmpq(fr.numerator, fr.denominator))
+
+    @staticmethod
+    def imag_unit():
+        return acb(0, 1)
+
+    @staticmethod
+    def point(s):
+        return s if isinstance(s, acb) else acb(s)
+
+    def moment(self, key, k):
+        return moment_ball(self, key, k)
 
 
 def _series_moment(m, k, bits):
@@ -597,179 +610,22 @@ def moment_ball(basis, key, k):
     return val
 
 
-def _padd(p, q):
-    if len(p) < len(q):
-        p, q = q, p
-    out = list(p)
-    for i, c in enumerate(q):
-        out[i] = out[i] + c
-    return out
-
-
-def _pmul(p, q):
-    out = [acb(0)] * (len(p) + len(q) - 1)
-    for i, a in enumerate(p):
-        for j, b in enumerate(q):
-            out[i + j] = out[i + j] + a * b
-    return out
-
-
-def _exact_zero(c):
-    return c.is_exact() and c.is_zero()
-
-
-class BallExpPoly:
-    """sum over exact keys m of P_m(s) e^(m s) with acb coefficients (cf. derivation.expoly.ExpPoly)."""
-    __slots__ = ("basis", "terms")
-
-    def __init__(self, basis, terms=None):
-        self.basis = basis
-        self.terms = {}
-        for key, poly in (terms or {}).items():
-            poly = [acb(c) for c in poly]
-            while len(poly) > 1 and _exact_zero(poly[-1]):
-                poly.pop()
-            if len(poly) > 1 or not _exact_zero(poly[0]):
-                self.terms[tuple(key)] = poly
-
-    @classmethod
-    def constant(cls, basis, c):
-        return cls(basis, {basis.zero: [c]})
-
-    @classmethod
-    def monomial(cls, basis, c, k=0, key=None):
-        return cls(basis, {key if key is not None else basis.zero: [acb(0)] * k + [c]})
-
-    @classmethod
-    def from_modes(cls, basis, keys, coefs):
-        terms = {}
-        for key, c in zip(keys, coefs):
-            terms[key] = _padd(terms.get(key, [acb(0)]), [c])
-        return cls(basis, terms)
-
-    def __add__(self, other):
-        if not isinstance(other, BallExpPoly):
-            other = BallExpPoly.constant(self.basis, other)
-        terms = dict(self.terms)
-        for key, poly in other.terms.items():
-            terms[key] = _padd(terms[key], poly) if key in terms else list(poly)
-        return BallExpPoly(self.basis, terms)
-
-    __radd__ = __add__
-
-    def __neg__(self):
-        return BallExpPoly(self.basis, {k: [-c for c in p] for k, p in self.terms.items()})
-
-    def scale(self, c):
-        return BallExpPoly(self.basis, {k: [c * a for a in p] for k, p in self.terms.items()})
-
-    def __mul__(self, other):
-        if not isinstance(other, BallExpPoly):
-            return self.scale(other)
-        terms = {}
-        for k1, p1 in self.terms.items():
-            for k2, p2 in other.terms.items():
-                key = tuple(a + b for a, b in zip(k1, k2))
-                prod = _pmul(p1, p2)
-                terms[key] = _padd(terms[key], prod) if key in terms else prod
-        return BallExpPoly(self.basis, terms)
-
-    def __pow__(self, n):
-        if not isinstance(n, int) or n < 0:
-            raise ValueError(f"BallExpPoly ** n needs an integer n >= 0, got {n!r}")
-        out = BallExpPoly.constant(self.basis, acb(1))
-        for _ in range(n):
-            out = out * self
-        return out
-
-    def conj(self):
-        ck = self.basis.conj_key
-        return BallExpPoly(self.basis, {ck(k): [c.conjugate() for c in p] for k, p in self.terms.items()})
-
-    def diff(self):
-        terms = {}
-        for key, p in self.terms.items():
-            dp = [(i + 1) * p[i + 1] for i in range(len(p) - 1)] or [acb(0)]
-            if key != self.basis.zero:
-                m = self.basis.value(key)
-                dp = _padd(dp, [m * c for c in p])
-            terms[key] = dp
-        return BallExpPoly(self.basis, terms)
-
-    def antiderivative(self):
-        """int_0^s: Q e^(m s) - Q(0) with Q' + m Q = P for m != 0; termwise for m = 0."""
-        zero = self.basis.zero
-        terms, const = {}, None
-        for key, p in self.terms.items():
-            if key == zero:
-                terms[zero] = _padd(terms.get(zero, [acb(0)]), [acb(0)] + [c / (i + 1) for i, c in enumerate(p)])
-                continue
-            m = self.basis.value(key)
-            q = [None] * len(p)
-            nxt = p[-1] / m
-            q[-1] = nxt
-            for j in range(len(p) - 2, -1, -1):
-                nxt = (p[j] - (j + 1) * nxt) / m
-                q[j] = nxt
-            terms[key] = q
-            const = -q[0] if const is None else const - q[0]
-        if const is not None:
-            terms[zero] = _padd(terms.get(zero, [acb(0)]), [const])
-        return BallExpPoly(self.basis, terms)
-
-    def integral01(self):
-        total = acb(0)
-        for key, p in self.terms.items():
-            for k, c in enumerate(p):
-                if not _exact_zero(c):
-                    total += c * moment_ball(self.basis, key, k)
-        return total
-
-    def at(self, x):
-        """f(x) for an exact rational x (Fraction)."""
-        x = Fraction(x)
-        xs = acb(fmpq(x.numerator, x.denominator))
-        total = acb(0)
-        for key, p in self.terms.items():
-            ps = p[-1]
-            for c in reversed(p[:-1]):
-                ps = ps * xs + c
-            if key == self.basis.zero or x == 0:
-                total += ps
-            elif x == 1:
-                total += ps * self.basis.exp1(key)
-            else:
-                total += ps * (self.basis.value(key) * xs).exp()
-        return total
+#: exponential polynomials with acb coefficients are ExpPolys on a :class:`BallBasis`
+BallExpPoly = ExpPoly
 
 
 # ----------------------------------------------------------------------------------------------
-# tree evaluation in balls (same semantics as derivation.trees.Evaluator)
+# tree evaluation in balls: derivation.trees.Evaluator on a BallBasis
 # ----------------------------------------------------------------------------------------------
-class BallEvaluator:
-    """Closed-form evaluation of integrand trees with :class:`BallExpPoly` fields.
+class BallEvaluator(T.Evaluator):
+    """Closed-form evaluation of integrand trees with ball ExpPoly fields.
 
     symbols: {"Fc", "omega", "c"} -> acb/arb; fields: name -> BallExpPoly on ``basis``
     (``*_conj`` fields are derived by conjugation when absent).  :meth:`value` gives an acb.
     """
 
     def __init__(self, symbols, fields, basis):
-        self.symbols = {k: acb(v) for k, v in symbols.items()}
-        self.fields = dict(fields)
-        self.basis = basis
-        self.table, self.memo, self._derivs = {}, {}, {}
-
-    def field(self, name, k):
-        f = self._derivs.get((name, k))
-        if f is None:
-            if name.endswith("_conj") and name not in self.fields and name[:-5] in self.fields:
-                f = self.field(name[:-5], k).conj()
-            elif name not in self.fields:
-                raise T.TreeError(f"field {name!r} is needed but was not provided")
-            else:
-                f = self.fields[name] if k == 0 else self.field(name, k - 1).diff()
-            self._derivs[(name, k)] = f
-        return f
+        super().__init__({k: acb(v) for k, v in symbols.items()}, fields, basis)
 
     def value(self, tree):
         node = tree if isinstance(tree, T.Node) else T.intern(tree, self.table)
@@ -777,105 +633,6 @@ class BallEvaluator:
         if v is not None:
             raise T.TreeError(f"tree is not number-valued (depends on {v!r})")
         return x
-
-    def _eval(self, n):
-        hit = self.memo.get(n.uid)
-        if hit is None:
-            hit = self.memo[n.uid] = getattr(self, "_" + n.op)(*n.args)
-        return hit
-
-    @staticmethod
-    def _same(a, b):
-        if a and b and a != b:
-            raise T.TreeError(f"an expression mixes the variables {a!r} and {b!r} outside an integral")
-        return a or b
-
-    def _num(self, fr):
-        return (None, acb(fmpq(fr.numerator, fr.denominator)))
-
-    def _I(self):
-        return (None, acb(0, 1))
-
-    def _sym(self, name):
-        if name not in self.symbols:
-            raise T.TreeError(f"symbol {name!r} has no value")
-        return (None, self.symbols[name])
-
-    def _var(self, name):
-        return (name, BallExpPoly.monomial(self.basis, acb(1), 1))
-
-    def _f(self, name, k, arg):
-        f = self.field(name, k)
-        if arg.op == "var":
-            return (arg.args[0], f)
-        return (None, f.at(arg.args[0]))
-
-    def _add(self, *args):
-        v, c, poly = None, acb(0), None
-        for a in args:
-            av, x = self._eval(a)
-            v = self._same(v, av)
-            if av:
-                poly = x if poly is None else poly + x
-            else:
-                c = c + x
-        if poly is None:
-            return (None, c)
-        return (v, poly + c if not _exact_zero(c) else poly)
-
-    def _mul(self, *args):
-        v, c, polys = None, acb(1), []
-        for a in args:
-            av, x = self._eval(a)
-            v = self._same(v, av)
-            if av:
-                polys.append((a.uid, x))
-            else:
-                c = c * x
-        if not polys:
-            return (None, c)
-        polys.sort(key=lambda t: t[0])
-        out = polys[0][1]
-        for _, p in polys[1:]:
-            out = out * p
-        return (v, out.scale(c))
-
-    def _pow(self, base, k):
-        v, x = self._eval(base)
-        if v:
-            return (v, x ** k)
-        return (None, x ** k if k >= 0 else 1 / x ** (-k))
-
-    def _conj(self, a):
-        v, x = self._eval(a)
-        return (v, x.conj() if v else x.conjugate())
-
-    def _limit(self, node):
-        if node.op == "var":
-            return node.args[0], None
-        return None, node.args[0]   # an exact Fraction
-
-    def _int(self, body, name, lo, hi):
-        bv, f = self._eval(body)
-        if bv is None:
-            f = BallExpPoly.constant(self.basis, f)
-        (lv, lx), (hv, hx) = self._limit(lo), self._limit(hi)
-        if lv is None and hv is None and lx == 0 and hx == 1:
-            return (None, f.integral01())
-        F = f.antiderivative()
-        v, c, poly = None, acb(0), None
-        for sign, lim_var, x in ((1, hv, hx), (-1, lv, lx)):
-            if lim_var is not None:
-                v = self._same(v, lim_var)
-                term = F if sign > 0 else -F
-                poly = term if poly is None else poly + term
-            elif x == 1:
-                c = c + sign * f.integral01()
-            elif x != 0:
-                c = c + sign * F.at(x)
-        if poly is None:
-            return (None, c)
-        return (v, poly + c)
 
 
 # ----------------------------------------------------------------------------------------------

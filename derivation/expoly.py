@@ -12,10 +12,17 @@ basis values are numbers, held at the working precision the basis was built at.
 
 Arithmetic happens at the caller's mpmath precision; build the basis and all polynomials inside
 one ``mp.workdps(...)`` block.
+
+The algebra is generic over the scalar type: the few scalar operations it needs (the basis value
+type, exact-zero test, conjugation, exp, summation, exact rationals, the moments J_k(m)) are methods
+of the :class:`Basis`.  :class:`Basis` does them in mpmath; :class:`derivation.balls.BallBasis`
+overrides them with rigorous acb ball arithmetic, so the same ExpPoly serves both routes.
 """
 from __future__ import annotations
 
 import math
+import operator
+from fractions import Fraction
 
 from mpmath import mp
 
@@ -32,14 +39,45 @@ class Basis:
     ``conj_map[i] = (j, sign)`` means conj(b_i) = sign * b_j.  An exponent key is a tuple of n
     integers a, meaning m = sum_i a_i b_i.
 
+    The scalar hooks below (mpmath here) are everything ExpPoly and the tree evaluator need to
+    know about the coefficient type; a subclass replaces them for another scalar type.
+
     >>> with mp.workdps(15):
     ...     B = Basis([mp.mpc(1, 2), mp.mpc(1, -2), mp.mpc(0, 3)], [(1, 1), (0, 1), (2, -1)])
     ...     B.value((1, 1, 0)), B.conj_key((2, 0, 1))
     (mpc(real='2.0', imag='0.0'), (0, 2, -1))
     """
 
+    # -- scalar hooks ---------------------------------------------------------------------------
+    number = staticmethod(mp.mpc)        # a basis value
+    scalar = staticmethod(mp.mpf)        # a real scalar from an integer (divisors, 0, 1)
+    coerce = None                        # applied to every stored coefficient (None: as given)
+    is_zero = staticmethod(operator.not_)   # exact zero: such coefficients are dropped
+    conj = staticmethod(mp.conj)
+    exp = staticmethod(mp.exp)
+    fsum = staticmethod(mp.fsum)         # sum of an iterable (0 if empty)
+
+    @staticmethod
+    def rational(fr):
+        """The exact rational fr (a Fraction) as a scalar."""
+        return mp.mpf(fr.numerator) / fr.denominator if fr.denominator != 1 else mp.mpf(fr.numerator)
+
+    @staticmethod
+    def imag_unit():
+        return mp.mpc(0, 1)
+
+    @staticmethod
+    def point(s):
+        """An evaluation point s as a scalar."""
+        return s if isinstance(s, (mp.mpf, mp.mpc)) else mp.mpf(s)
+
+    def moment(self, key, k):
+        """J_k(m) = int_0^1 s^k e^(m s) ds (:func:`moment`)."""
+        return moment(self, key, k)
+
+    # -------------------------------------------------------------------------------------------
     def __init__(self, values, conj_map, names=None):
-        self.values = [mp.mpc(v) for v in values]
+        self.values = [self.number(v) for v in values]
         self.conj_map = list(conj_map)
         self.names = list(names) if names else ["b%d" % i for i in range(len(self.values))]
         self.n = len(self.values)
@@ -59,7 +97,7 @@ class Basis:
         """m = sum_i key_i b_i at the working precision (cached)."""
         v = self._value.get(key)
         if v is None:
-            v = mp.fsum(a * b for a, b in zip(key, self.values) if a) if any(key) else mp.mpc(0)
+            v = self.fsum(a * b for a, b in zip(key, self.values) if a) if any(key) else self.number(0)
             self._value[key] = v
         return v
 
@@ -67,12 +105,12 @@ class Basis:
         """e^m, i.e. e^(m s) at the tip s = 1 (cached: every definite integral needs it)."""
         v = self._exp.get(key)
         if v is None:
-            v = mp.exp(self.value(key))
+            v = self.exp(self.value(key))
             self._exp[key] = v
         return v
 
     def exp_extra(self, key):
-        """e^m at the current (raised) precision, cached per precision."""
+        """e^m at the current (raised) mpmath precision, cached per precision."""
         k = (key, mp.prec)
         v = self._exp_extra.get(k)
         if v is None:
@@ -108,12 +146,6 @@ def _pmul(p, q):
     return out
 
 
-def _trim(p):
-    while len(p) > 1 and not p[-1]:
-        p.pop()
-    return p
-
-
 class ExpPoly:
     """sum over exponent keys m of P_m(s) e^(m s); ``terms[key]`` = ascending coefficients of P_m.
 
@@ -131,9 +163,12 @@ class ExpPoly:
     def __init__(self, basis: Basis, terms=None):
         self.basis = basis
         self.terms = {}
+        conv, is_zero = basis.coerce, basis.is_zero
         for key, poly in (terms or {}).items():
-            poly = _trim(list(poly))
-            if len(poly) > 1 or poly[0]:
+            poly = list(poly) if conv is None else [conv(c) for c in poly]
+            while len(poly) > 1 and is_zero(poly[-1]):
+                poly.pop()
+            if len(poly) > 1 or not is_zero(poly[0]):
                 self.terms[tuple(key)] = poly
 
     # -- construction -------------------------------------------------------------------------
@@ -181,7 +216,7 @@ class ExpPoly:
 
     def scale(self, c):
         """c f for a scalar c."""
-        if not c:
+        if self.basis.is_zero(c):
             return ExpPoly(self.basis)
         return ExpPoly(self.basis, {k: [c * a for a in p] for k, p in self.terms.items()})
 
@@ -213,8 +248,8 @@ class ExpPoly:
 
     def conj(self):
         """conj(f(s)) for real s: conj(c s^k e^(m s)) = conj(c) s^k e^(conj(m) s)."""
-        ck = self.basis.conj_key
-        return ExpPoly(self.basis, {ck(k): [mp.conj(c) for c in p] for k, p in self.terms.items()})
+        ck, conj = self.basis.conj_key, self.basis.conj
+        return ExpPoly(self.basis, {ck(k): [conj(c) for c in p] for k, p in self.terms.items()})
 
     def diff(self, order=1):
         """d^order f / ds^order: (P e^(m s))' = (P' + m P) e^(m s)."""
@@ -238,11 +273,12 @@ class ExpPoly:
         down), so int_0^s = Q(s) e^(m s) - Q(0).  For m = 0 the polynomial is integrated termwise.
         """
         terms = {}
-        const = 0
-        zero = self.basis.zero
+        const = None
+        basis = self.basis
+        zero, scalar = basis.zero, basis.scalar
         for key, p in self.terms.items():
             if key == zero:
-                terms[zero] = _padd(terms.get(zero, [0]), [0] + [c / mp.mpf(i + 1) for i, c in enumerate(p)])
+                terms[zero] = _padd(terms.get(zero, [0]), [0] + [c / scalar(i + 1) for i, c in enumerate(p)])
                 continue
             m = self.basis.value(key)
             q = [0] * len(p)
@@ -251,36 +287,43 @@ class ExpPoly:
                 nxt = (p[j] - (j + 1) * nxt) / m if j + 1 < len(p) else p[j] / m
                 q[j] = nxt
             terms[key] = q
-            const -= q[0]
-        if const:
+            const = -q[0] if const is None else const - q[0]
+        if const is not None and not basis.is_zero(const):
             terms[zero] = _padd(terms.get(zero, [0]), [const])
         return ExpPoly(self.basis, terms)
 
     def integral01(self):
         """int_0^1 f(s) ds, summing s^k e^(m s) moments (power series when |m| is small)."""
+        basis = self.basis
+        is_zero, mom = basis.is_zero, basis.moment
         total = []
         for key, p in self.terms.items():
             for k, c in enumerate(p):
-                if c:
-                    total.append(c * moment(self.basis, key, k))
-        return mp.fsum(total) if total else mp.mpf(0)
+                if not is_zero(c):
+                    total.append(c * mom(key, k))
+        return basis.fsum(total) if total else basis.scalar(0)
 
     # -- evaluation ---------------------------------------------------------------------------
     def __call__(self, s):
         """f(s) at a point.  s = 1 and s = 0 use cached exponentials / no exponentials."""
-        s = mp.mpf(s) if not isinstance(s, (mp.mpf, mp.mpc)) else s
+        basis = self.basis
+        s = basis.point(s)
         out = []
         for key, p in self.terms.items():
             ps = p[-1]
             for c in reversed(p[:-1]):
                 ps = ps * s + c
-            if key == self.basis.zero or s == 0:
+            if key == basis.zero or s == 0:
                 out.append(ps)
             elif s == 1:
-                out.append(ps * self.basis.exp1(key))
+                out.append(ps * basis.exp1(key))
             else:
-                out.append(ps * mp.exp(self.basis.value(key) * s))
-        return mp.fsum(out) if out else mp.mpf(0)
+                out.append(ps * basis.exp(basis.value(key) * s))
+        return basis.fsum(out) if out else basis.scalar(0)
+
+    def at(self, x):
+        """f(x) at an exact rational x (int, Fraction or 'p/q')."""
+        return self(self.basis.rational(Fraction(x)))
 
     def is_constant(self):
         return all(k == self.basis.zero and len(p) == 1 for k, p in self.terms.items())
@@ -290,7 +333,7 @@ class ExpPoly:
         if not self.is_constant():
             raise ValueError("ExpPoly depends on s")
         p = self.terms.get(self.basis.zero)
-        return p[0] if p else mp.mpf(0)
+        return p[0] if p else self.basis.scalar(0)
 
     def __len__(self):
         return sum(len(p) for p in self.terms.values())

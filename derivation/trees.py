@@ -34,7 +34,7 @@ from fractions import Fraction
 
 from mpmath import mp
 
-from .expoly import ExpPoly
+from .expoly import Basis, ExpPoly
 
 __all__ = [
     "TreeError", "FIELDS", "SYMBOLS", "COEFFICIENTS", "validate", "validate_document", "load",
@@ -263,15 +263,17 @@ def fields_used(nodes):
     return out
 
 
-def _rational(fr):
-    return mp.mpf(fr.numerator) / fr.denominator if fr.denominator != 1 else mp.mpf(fr.numerator)
+_rational = Basis.rational   # an exact Fraction at the mpmath precision
 
 
 # ----------------------------------------------------------------------------------------------
 # closed-form evaluation
 # ----------------------------------------------------------------------------------------------
 class Evaluator:
-    """Closed-form evaluation of trees with ExpPoly fields, at the caller's mpmath precision.
+    """Closed-form evaluation of trees with ExpPoly fields, in the scalar type of their basis.
+
+    With a :class:`~derivation.expoly.Basis` this runs at the caller's mpmath precision; with a
+    :class:`derivation.balls.BallBasis` every number is an acb ball (:class:`derivation.balls.BallEvaluator`).
 
     ``symbols``: {"Fc", "omega", "c"} -> numbers; ``fields``: field name -> ExpPoly (built on one
     :class:`~derivation.expoly.Basis`).  :meth:`value` returns a number for a number-valued tree
@@ -330,10 +332,10 @@ class Evaluator:
         return out
 
     def _num(self, n, fr):
-        return (None, _rational(fr))
+        return (None, self.basis.rational(fr))
 
     def _I(self, n):
-        return (None, mp.mpc(0, 1))
+        return (None, self.basis.imag_unit())
 
     def _sym(self, n, name):
         if name not in self.symbols:
@@ -361,16 +363,16 @@ class Evaluator:
             av, x = self._eval(a)
             v = self._same_var(v, av)
             (polys if av else consts).append(x)
-        c = mp.fsum(consts) if consts else 0
+        c = self.basis.fsum(consts) if consts else None
         if not polys:
             return (None, c)
         out = polys[0]
         for p in polys[1:]:
             out = out + p
-        return (v, out + c if c else out)
+        return (v, out + c if c is not None and not self.basis.is_zero(c) else out)
 
     def _mul(self, n, *args):
-        v, c, polys = None, mp.mpf(1), []
+        v, c, polys = None, self.basis.scalar(1), []
         for a in args:
             av, x = self._eval(a)
             v = self._same_var(v, av)
@@ -400,7 +402,7 @@ class Evaluator:
 
     def _conj(self, n, a):
         v, x = self._eval(a)
-        return (v, x.conj() if v else mp.conj(x))
+        return (v, x.conj() if v else self.basis.conj(x))
 
     def _int(self, n, body, name, lo, hi):
         bv, f = self._eval(body)
@@ -418,16 +420,18 @@ class Evaluator:
                 parts.append((None, sign * f.integral01()))
             elif x != 0:   # F(0) = 0 exactly
                 parts.append((None, sign * F(x)))
-        v, total_c, total_p = None, 0, None
+        v, total_c, total_p = None, None, None
         for pv, x in parts:
             v = self._same_var(v, pv)
             if pv:
                 total_p = x if total_p is None else total_p + x
             else:
-                total_c += x
+                total_c = x if total_c is None else total_c + x
         if total_p is None:
-            return (None, total_c)
-        return (v, total_p + total_c if total_c else total_p)
+            return (None, total_c if total_c is not None else self.basis.scalar(0))
+        if total_c is None or self.basis.is_zero(total_c):
+            return (v, total_p)
+        return (v, total_p + total_c)
 
 
 # ----------------------------------------------------------------------------------------------
