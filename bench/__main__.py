@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-ORDER = ["deflection", "coefficients", "derivation", "kernel", "dynamics"]
+ORDER = ["deflection", "coefficients", "derivation", "kernel", "dynamics", "stress"]
 
 
 def main(argv=None):

@@ -293,12 +293,14 @@ class Kernel:
 
     def integrate(self, y0, t_end, p, rtol=1e-9, atol=1e-12, t_eval=None, *, t0=0.0,
                   first_step=None, max_step=None, max_steps=None, limit_cycle_tol=None,
-                  limit_cycle_periods=1.0, blowup=1e10, decay=None, raise_on_error=True):
+                  limit_cycle_periods=1.0, blowup=1e4, decay=None, raise_on_error=True):
         """Integrate from (t0, y0) to t_end with DOP853 (Hairer's control; rtol, atol scalars).
 
         ``t_eval``: sorted times in [t0, t_end] at which the order-7 dense output is returned;
         otherwise ``t``, ``y`` hold every accepted step. Events stop the run early: limit cycle
-        (``limit_cycle_tol``, see dop853.c lc_eta), blow-up (|A| > ``blowup``), decay
+        (``limit_cycle_tol``, see dop853.c lc_eta), blow-up (|A| > ``blowup``; the default 1e4 is
+        reachable: a cubic blow-up can be followed in double precision only to |A| ~ 1e5-1e6,
+        after which steps underflow), decay
         (|A| < ``decay``); t_eval points after an event are NaN. Error statuses (non-finite state,
         step budget, step underflow) raise IntegrationError unless ``raise_on_error`` is False.
         """
@@ -358,7 +360,7 @@ class Kernel:
 
     def integrate_batch(self, Y0, P, t_end, rtol=1e-9, atol=1e-12, threads=0, *, t0=0.0,
                         first_step=None, max_step=None, max_steps=None, limit_cycle_tol=None,
-                        limit_cycle_periods=1.0, blowup=1e10, decay=None):
+                        limit_cycle_periods=1.0, blowup=1e4, decay=None):
         """Integrate every row of Y0 (shape (n, dim)) with parameters P (shape (npar,) shared, or
         (n, npar)) to t_end in one call, on ``threads`` POSIX threads (0: all cores). Returns the
         final states and per-row status codes (no exceptions: check ``status``)."""

@@ -267,6 +267,9 @@ def drag_table_main(args):
             v = r.values[k]
             least = min(least, v["digits"])
             n = min(show, v["digits"])
+            if n == 0:          # e.g. a part that vanishes at this c: nothing verified to show
+                cells.append("(no digit verified)")
+                continue
             im = _short(v["im"], n)
             sign = "-" if im.startswith("-") else "+"
             cells.append(f"{_short(v['re'], n)} {sign} {im.lstrip('-')}i")

@@ -205,7 +205,8 @@ def cmd_states(args):
     digits = st.state_digits(c, args.dF, args.G, res, max_digits=DOUBLE_DIGITS)
     if args.json:
         doc = {"dF": args.dF, "G": args.G, "coefficients": c.source,
-               "states": [_state_doc(s, digits[s.name]) for s in res]}
+               "states": [_state_doc(s, digits[s.name]) for s in res],
+               "unresolved": list(res.unresolved)}
         print(json.dumps(doc, indent=1))
         return 0
     print(f"dF = {args.dF:g}, G = {args.G:g}, dF/G^2 = "
@@ -219,6 +220,9 @@ def cmd_states(args):
         print(f"  nu    = {_abs_fmt(s.nu, q)}   [to +-{q:.0e}]")
         print(f"  sigma = {', '.join(_cfmt(z, q) for z in s.stability.eigenvalues)}"
               f"   [to +-{q:.0e}]")
+    for name in res.unresolved:
+        print(f"\n{name}: exists here, but too close to its birth to be resolved in double "
+              "precision (no digit verified)")
     return 0
 
 

@@ -280,15 +280,25 @@ def circular_guess(c, dF, sign=+1):
     return np.array([b, sign * 1j * b]), nu
 
 
+class StateList(list):
+    """The states found, plus ``unresolved``: names of states that exist at (dF, G) but that
+    Newton's method cannot resolve in double precision (within ~1e-14 relative of their birth,
+    where the amplitude is ~1e-10 and the Jacobian's condition ~1e15)."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.unresolved = []
+
+
 def states_at(c, dF, G):
     """All quasi-steady states at (dF, G): steady deflection; for G > 0 longitudinal and
     transverse beating above their thresholds and clockwise/counter-clockwise elliptical whirling
     above dF_W (continued from circular whirling, see :mod:`dynamics.continuation`); for G = 0 the
-    shear-free beating and circular whirling."""
+    shear-free beating and circular whirling.  Returns a :class:`StateList`."""
     dF, G = float(dF), float(G)
     if not (np.isfinite(dF) and np.isfinite(G)) or G < 0:
         raise ValueError(f"need finite dF and G >= 0, got dF={dF}, G={G}")
-    out = [make_state("steady deflection", np.zeros(2, complex), 0.0, dF, G, c)]
+    out = StateList([make_state("steady deflection", np.zeros(2, complex), 0.0, dF, G, c)])
     if G == 0:
         if dF > 0:
             B, nu = cf.free_beating(c, dF)
@@ -301,7 +311,11 @@ def states_at(c, dF, G):
                 out.append(make_state(name, A, nu, dF, G, c))
         return out
     for d in ("x", "y"):
-        s = beating_state(c, dF, G, d)
+        try:
+            s = beating_state(c, dF, G, d)
+        except NoConvergence:
+            out.unresolved.append("longitudinal beating" if d == "x" else "transverse beating")
+            continue
         if s is not None:
             out.append(s)
     from .continuation import elliptical_whirling_at
@@ -311,7 +325,11 @@ def states_at(c, dF, G):
         for sign, name in ((+1, "clockwise elliptical whirling"),
                            (-1, "counter-clockwise elliptical whirling")):
             A = G * np.array([A1[0], sign * A1[1]])
-            A, nu = solve(A, G * G * nu1, dF, G, c, fix=1)
+            try:
+                A, nu = solve(A, G * G * nu1, dF, G, c, fix=1)
+            except NoConvergence:
+                out.unresolved.append(name)
+                continue
             out.append(make_state(name, A, nu, dF, G, c))
     return out
 
@@ -335,7 +353,7 @@ def state_digits(c, dF, G, found, max_digits=12, rel=1e-9, trials=2, seed=0):
 
     The sensitivity kappa = (relative change of (A, nu, sigma)) / rel is measured by re-solving
     with the coefficients perturbed by ``rel``; the error is then about kappa * eps, and the digits
-    are those left by 10 kappa eps, capped at ``max_digits`` (near a bifurcation kappa grows and
+    are those left by 100 kappa eps (a factor 10 was one digit optimistic next to dF_W), capped at ``max_digits`` (near a bifurcation kappa grows and
     fewer digits are claimed).  Returns {name: digits}.
     """
     rng = np.random.default_rng(seed)
@@ -357,5 +375,5 @@ def state_digits(c, dF, G, found, max_digits=12, rel=1e-9, trials=2, seed=0):
                                 - np.sort_complex(s.stability.eigenvalues))) / rs
             kappa[s.name] = max(kappa[s.name], max(dA, dnu, dev) / rel)
     eps = np.finfo(float).eps
-    return {n: int(min(max_digits, max(0, np.floor(-np.log10(10 * k * eps))))) if np.isfinite(k)
+    return {n: int(min(max_digits, max(0, np.floor(-np.log10(100 * k * eps))))) if np.isfinite(k)
             else 0 for n, k in kappa.items()}
