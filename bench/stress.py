@@ -447,6 +447,9 @@ def section_kernel():
               "| case | blowup threshold | outcome (status) | t_final | max |y| at end | finite |",
               "|---|---:|---|---:|---:|---|"]
 
+    import inspect
+    DEFAULT = inspect.signature(type(k).integrate).parameters["blowup"].default
+
     def run(label, y, pp, t_end=10.0, **kw):
         try:
             tr = k.integrate(np.asarray(y, float), t_end, pp, 1e-9, 1e-12, **kw)
@@ -458,11 +461,12 @@ def section_kernel():
                    bool(np.isfinite(r.y_final).all()), r.status)
         except Exception as exc:
             out = (f"{type(exc).__name__}: {exc}", float("nan"), float("nan"), "-", None)
-        bl = kw.get("blowup", 1e10)
+        bl = kw.get("blowup", DEFAULT)
         lines.append(f"| {label} | {f'{bl:g}' if bl is not None else 'off'} | {out[0]} | {out[1]:.6g} | {out[2]:.3g} | {out[3]} |")
         return out
 
-    blow = {}
+    blow = {"default": run("alpha_r, beta_r sign-flipped, dF 0.1, G 1 (default blowup)",
+                           [0.01, 0, 0.003, 0.002], pq)}
     for bl in (1e10, 1e6, 1e5, 1e3, None):
         blow[bl] = run("alpha_r, beta_r sign-flipped, dF 0.1, G 1", [0.01, 0, 0.003, 0.002], pq, blowup=bl)
     bad_y = run("y0 = (nan, 0, 0, 0)", [np.nan, 0, 0, 0], pq)
@@ -481,7 +485,8 @@ def section_kernel():
     r9 = C.compute(None, 20, "0.9", doc)
     p9 = np.array([float(part(r9.raw[n])) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp")
                    for part in (mp.re, mp.im)] + [0.1, 0.0])
-    blow9 = {}
+    blow9 = {"default": run("drag c = 0.9 coefficients (20 digits), dF 0.1, G 0, circular y0 (default blowup)",
+                            [0.01, 0, 0, 0.01], p9, t_end=1e3)}
     for bl in (1e10, 1e3):
         blow9[bl] = run("drag c = 0.9 coefficients (20 digits), dF 0.1, G 0, y0 = (0.01, 0, 0, 0.01) (circular)",
                         [0.01, 0, 0, 0.01], p9, t_end=1e3, blowup=bl)
@@ -498,7 +503,7 @@ def section_kernel():
               "integrate(raise_on_error=False) per row):", "",
               "| blowup | rows | batch statuses | single statuses | equal | t_final equal |", "|---:|---|---|---|---|---|"]
     batch_ok = True
-    for bl in (1e10, 1e3):
+    for bl in (DEFAULT, 1e3):
         b = k.integrate_batch(Y, P, 40.0, 1e-9, 1e-12, blowup=bl, decay=1e-8)
         single = [k.integrate(Y[i], 40.0, P[i], 1e-9, 1e-12, blowup=bl, decay=1e-8, raise_on_error=False)
                   for i in range(len(P))]
@@ -509,26 +514,20 @@ def section_kernel():
         lines.append(f"| {bl:g} | {', '.join(names)} | {[int(x) for x in b.status]} | {ss} | {eq} | {teq} |")
     lines.append("")
 
-    bl_default = blow[1e10]
+    bl_default = blow["default"]
+    fired = [bl for bl, o in blow.items() if bl not in (None, "default") and o[4] == 2]
     if bl_default[4] != 2:
-        # the largest threshold for which the event fires
-        fired = [bl for bl, o in blow.items() if bl is not None and o[4] == 2]
         findings.append(
-            "BUG (codegen kernel, blow-up event): with alpha_r and beta_r sign-flipped (dF = 0.1, G = 1, "
-            f"y0 = (0.01, 0, 0.003, 0.002)) the default blowup = 1e10 never fires: integrate raises "
-            f"{bl_default[0]} at t = {bl_default[1]:.6g} with max|y| = {bl_default[2]:.3g} "
-            f"(expected: status 2 blow-up). Same with blowup off (None). The event fires only for thresholds "
-            f"<= {max(fired):g} among those tried (1e10, 1e6, 1e5, 1e3). Cause: a cubic finite-time singularity "
-            "|A| ~ (|2 Re(alpha+beta)| (t* - t))^(-1/2) is resolved only down to t* - t ~ eps t*, so |A| cannot exceed "
-            "~ (eps t* |coef|)^(-1/2) ~ 1e5-1e6 in double precision; the default threshold 1e10 is unreachable. "
-            "integrate_batch reports -3 for those rows likewise.")
-        if blow9[1e10][4] != 2:
-            findings.append(
-                f"The same happens with real coefficients: drag c = 0.9 (beta_r > 0), dF = 0.1, G = 0, circular y0: "
-                f"{blow9[1e10][0]} at t = {blow9[1e10][1]:.6g} (max|y| = {blow9[1e10][2]:.3g}) with the default "
-                f"threshold; with blowup = 1e3: '{blow9[1e3][0]}'. dynamics.runs.run calls integrate with the default "
-                "blowup (and raise_on_error), so a run from coefficients of such a drag raises IntegrationError "
-                "(step size underflow) instead of reporting a blow-up.")
+            "BUG (codegen kernel, blow-up event): with alpha_r and beta_r sign-flipped (dF = 0.1, G = 1) the "
+            f"default blowup = {DEFAULT:g} does not fire: {bl_default[0]} at t = {bl_default[1]:.6g}, "
+            f"max|y| = {bl_default[2]:.3g}.")
+    else:
+        findings.append(
+            f"kernel blow-up event, default threshold {DEFAULT:g}: {bl_default[0]} at t = {bl_default[1]:.6g} "
+            f"(alpha_r, beta_r sign-flipped); drag c = 0.9 (beta_r > 0): {blow9['default'][0]} at t = "
+            f"{blow9['default'][1]:.6g}. Thresholds tried that fire: {', '.join(f'{b:g}' for b in fired)}; "
+            "a cubic finite-time singularity |A| ~ (t* - t)^(-1/2) can be followed in double precision only to "
+            "|A| ~ 1e5-1e6 (t* - t ~ eps t*), so larger thresholds end in step underflow (-3) instead.")
     findings.append(f"non-finite y0 -> {bad_y[0].split(':')[0]}; batch statuses equal to single runs "
                     f"(both thresholds): {batch_ok}; huge parameters: "
                     + "; ".join(f"dF {a:g}, G {b:g}: {o[0]}" for (a, b), o in huge.items()) + ".")
@@ -626,6 +625,9 @@ def section_dynamics():
                         overclaim.append((tname, off, s.name, dig[s.name], true))
             lines.append(f"| {tname} | {off:.0e} | {st} | {', '.join(bd) or '-'} | - | {dt:.2f} |")
             kinds[(tname, off)] = {s.name: s.stability.kind for s in found}
+            kinds[(tname, off)].update({n: "unresolved" for n in found.unresolved})
+            if found.unresolved:
+                lines[-1] = lines[-1].replace(" | - | ", f" | unresolved: {', '.join(found.unresolved)} | ", 1)
     lines += ["", "Just above each threshold, dF = threshold + k ulp (k units of np.spacing(threshold)), k = 1..64 "
               "and k = 2^7..2^40: for which k states_at raises NoConvergence, and from which solve:", "",
               "| threshold | failing k in 1..64 | failing k = 2^j, j = 7..40 | largest failing k (relative offset) | failing solve |",
@@ -676,7 +678,7 @@ def section_dynamics():
                     f"{len(errors)} NoConvergence/errors"
                     + (f" ({'; '.join(f'{a} {b:.0e}: {e[:60]}' for a, b, e in errors[:3])})" if errors else "")
                     + f"; the new branch (T at dF_perp, L at dF_par, E at dF_W) is absent at every offset <= 0 and present "
-                    f"at every offset > 0 that did not raise: {branch_ok}.")
+                    f"(found, or reported unresolved) at every offset > 0 that did not raise: {branch_ok}.")
     if overclaim:
         findings.append("BUG (dynamics.states.state_digits, minor): claimed digits exceed the true digits for "
                         + "; ".join(f"{n} at {a} (1 + {b:.0e}): claimed {d}, true {tr}" for a, b, n, d, tr in overclaim)
