@@ -33,7 +33,7 @@ from sympy.printing.c import C99CodePrinter
 from derivation import artifacts
 
 from .sources import (SCENES, emitter_sha256, expression_sha256, header_hashes,  # noqa: F401
-                      kernel_path, DEFAULT_EQUATION)
+                      kernel_path, default_equation)
 
 
 #: Parameter vector layout (docs/ARCHITECTURE.md, Kernel API): complex ones as (re, im) pairs.
@@ -119,7 +119,7 @@ class AmplitudeEquation:
 
 def load_equation(path=None) -> AmplitudeEquation:
     """Read and validate the amplitude-equation JSON (docs/ARCHITECTURE.md)."""
-    path = Path(path) if path is not None else DEFAULT_EQUATION
+    path = Path(path) if path is not None else default_equation()
     if not path.exists():
         raise FileNotFoundError(
             f"{path}: no amplitude equation; run `python -m derivation derive` (make derive) first")

@@ -26,7 +26,7 @@ import numpy as np
 
 
 from . import build as _build
-from . import emit as _emit
+from . import sources as _src
 
 STATUS = {0: "done", 1: "limit_cycle", 2: "blowup", 3: "decay", -1: "nonfinite",
           -2: "max_steps", -3: "step_too_small", -4: "bad_input", -5: "no_memory"}
@@ -108,31 +108,33 @@ def kernel_source(scene: str, equation=None) -> str:
     of the emitter) are stale or it is missing. With an explicit ``equation`` path the C is emitted
     in memory.
     """
-    if scene not in _emit.SCENES:
-        raise ValueError(f"unknown scene {scene!r}; expected one of {_emit.SCENES}")
-    eq_path = Path(equation) if equation is not None else _emit.DEFAULT_EQUATION
+    if scene not in _src.SCENES:
+        raise ValueError(f"unknown scene {scene!r}; expected one of {_src.SCENES}")
+    eq_path = Path(equation) if equation is not None else _src.default_equation()
     if not eq_path.exists():
-        c_path = _emit.kernel_path(scene)
+        c_path = _src.kernel_path(scene)
         if equation is None and c_path.exists():
             return c_path.read_text()
         raise FileNotFoundError(
             f"{eq_path}: no amplitude equation to build the kernel from; run "
             "`python -m derivation derive` (make derive) first")
-    expr_sha = _emit.expression_sha256(eq_path)
+    expr_sha = _src.expression_sha256(eq_path)
     key = (expr_sha, scene, str(eq_path.resolve()) if equation is not None else None)
     if key in _SOURCE_CACHE:
         return _SOURCE_CACHE[key]
     if equation is None:
-        c_path = _emit.kernel_path(scene)
+        c_path = _src.kernel_path(scene)
         if c_path.exists():
             text = c_path.read_text()
-            h = _emit.header_hashes(text)
-            if h.get("expression") == expr_sha and h.get("emitter") == _emit.emitter_sha256():
+            h = _src.header_hashes(text)
+            if h.get("expression") == expr_sha and h.get("emitter") == _src.emitter_sha256():
                 _SOURCE_CACHE[key] = text
                 return text
+        from . import emit as _emit     # SymPy is imported only when there is C to write
         _emit.emit(scenes=[scene])
         text = c_path.read_text()
     else:
+        from . import emit as _emit
         text = _emit.emit_scene(_emit.load_equation(eq_path), scene)
     _SOURCE_CACHE[key] = text
     return text

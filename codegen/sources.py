@@ -12,7 +12,12 @@ from pathlib import Path
 from derivation import artifacts
 
 SCENES = ("full", "shear_free", "planar")
-DEFAULT_EQUATION = artifacts.GENERATED / "amplitude_equation.json"
+
+
+def default_equation() -> Path:
+    """generated/amplitude_equation.json, resolved when asked (so a relocated generated/ counts)."""
+    return artifacts.GENERATED / "amplitude_equation.json"
+
 EMITTER = Path(__file__).with_name("emit.py")
 
 
@@ -22,6 +27,7 @@ def emitter_sha256() -> str:
 
 
 def kernel_path(scene: str, out_dir=None) -> Path:
+    """Where the C of ``scene`` lives: <out_dir or generated/>/kernel_<scene>.c."""
     return Path(out_dir or artifacts.GENERATED) / f"kernel_{scene}.c"
 
 
@@ -55,7 +61,7 @@ def expression_sha256(path) -> str:
 def is_current(scene: str, equation=None, out_dir=None) -> bool:
     """True if kernel_<scene>.c exists and was emitted from this equation by this emitter."""
     path = kernel_path(scene, out_dir)
-    eq = Path(equation) if equation is not None else DEFAULT_EQUATION
+    eq = Path(equation) if equation is not None else default_equation()
     if not path.exists() or not eq.exists():
         return False
     h = header_hashes(path.read_text())

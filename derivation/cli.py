@@ -130,8 +130,10 @@ def _request(args):
 
 def _code_hash():
     from . import coefficients, deflection, expoly, linear, reference, trees
+    # balls.py by path: the proof code is part of what a --prove result depends on, and
+    # importing it needs python-flint, which a plain run does not
     return artifacts.source_hash(expoly, trees, coefficients, linear, deflection, reference,
-                                 Path(__file__))
+                                 Path(__file__).with_name("balls.py"), Path(__file__))
 
 
 def _versions():
@@ -212,6 +214,11 @@ def coefficients_main(args):
         doc = _document(req, result, code)
         if args.prove:
             doc["provenance"]["proof"] = _proof(result, req)
+            if not doc["provenance"]["proof"]["ok"]:
+                # digits that ball arithmetic does not prove are not written anywhere
+                sys.stderr.write("error: ball arithmetic does not prove the reported digits; "
+                                 "nothing written\n")
+                return 1
         artifacts.atomic_write_json(cache_path, doc)
     artifacts.atomic_write_json(req["out"] / "coefficients.json", doc)
     if args.json:
@@ -224,9 +231,6 @@ def coefficients_main(args):
             verdict = "every printed digit proven" if proof["ok"] else "PROOF FAILED"
             sys.stdout.write(f"(ball arithmetic, python-flint: {verdict}; at least {least} "
                              f"digits proven for every value)\n")
-    if args.prove and not doc["provenance"]["proof"]["ok"]:
-        sys.stderr.write("error: ball arithmetic does not prove the reported digits\n")
-        return 1
     return 0
 
 
@@ -310,4 +314,7 @@ def main(argv=None):
         return coefficients_main(args)
     except UsageError as exc:
         sys.stderr.write(f"error: {exc}\n")
+        return 2
+    except OSError as exc:          # e.g. an --out folder that cannot be created
+        sys.stderr.write(f"error: {exc.strerror or exc}: {exc.filename or ''}\n")
         return 2

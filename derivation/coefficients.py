@@ -291,7 +291,8 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
     """Fc, omega and the requested coefficients with ``digits`` verified significant digits.
 
     names: subset of the document's coefficient names (default: all; shear_free: alpha, beta,
-    gamma).  doc: an integrands document (default: derivation.reference.DOCUMENT).  route:
+    gamma).  doc: an integrands document (default: generated/integrands.json, the derivation's
+    output; derivation.reference.DOCUMENT holds the hand-typed cross-check).  route:
     "closed" (exact exponential quadrature) or "quad" (mpmath.quad).  Returns a :class:`Result`.
 
     >>> r = compute(["gamma"], digits=12)
@@ -303,8 +304,9 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
     if not 1 <= digits <= MAX_DIGITS:
         raise ValueError(f"digits must be between 1 and {MAX_DIGITS}, got {digits}")
     c = parse_drag(drag) if not isinstance(drag, Fraction) else drag
-    if doc is None:
-        from .reference import DOCUMENT as doc
+    if doc is None:     # the pipeline's own derived integrands (reference.py is the cross-check)
+        from .artifacts import GENERATED
+        doc = T.load(GENERATED / "integrands.json")
     T.validate_document(doc)
     names = resolve_request(doc, names, c, shear_free)
     evaluate = {"closed": closed_form_values, "quad": quad_values}[route]

@@ -190,10 +190,19 @@ def main(argv=None) -> int:
         out = Path(args.out) if args.out is not None else None
         if out is not None and out.exists() and not out.is_dir():
             raise UsageError(f"--out {out} exists and is not a folder")
+        if out is not None:
+            try:   # fail before seconds of algebra, not after
+                out.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise UsageError(f"--out {out}: {exc.strerror or exc}") from None
     except UsageError as exc:
         print(f"derive: error: {exc}", file=sys.stderr)
         return 2
-    run(shear=not args.shear_free, out_dir=out, force=args.force)
+    try:
+        run(shear=not args.shear_free, out_dir=out, force=args.force)
+    except OSError as exc:          # an output folder that cannot be created or written
+        print(f"derive: error: {exc.strerror or exc}: {exc.filename or ''}", file=sys.stderr)
+        return 2
     return 0
 
 

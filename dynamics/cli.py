@@ -101,8 +101,11 @@ def cmd_thresholds(args):
         with mp.workdps(x.digits + 20):
             G2 = mp.mpf(args.G) ** 2
             val = x.value * G2
-            out[k] = {"value": mp.nstr(val, max(x.digits, 1), strip_zeros=False) if val else "0",
-                      "over_G2": str(x), "digits": x.digits}
+            if x.digits == 0:
+                shown = "(no digit verified)"
+            else:
+                shown = mp.nstr(val, x.digits, strip_zeros=False) if val else "0"
+            out[k] = {"value": shown, "over_G2": str(x) if x.digits else shown, "digits": x.digits}
     labels = {"dF_par": "dF_par", "dF_perp": "dF_perp", "dF_W": "dF_W",
               "dF_W_minus_dF_par": "dF_W - dF_par"}
     if args.json:
@@ -142,7 +145,7 @@ def _run_digits(att, dF, G, c):
     if not att.converged:
         return 0
     if att.name == "steady deflection":
-        return DOUBLE_DIGITS
+        return DOUBLE_DIGITS             # A = 0 exactly
     try:
         A, nu = st.solve(att.A, att.nu, dF, G, c)
     except st.NoConvergence:
@@ -150,6 +153,9 @@ def _run_digits(att, dF, G, c):
     A = A * np.exp(1j * np.angle(np.vdot(A, att.A)))      # the phase is arbitrary: align it
     scale = float(np.linalg.norm(att.A))
     err = max(float(np.linalg.norm(A - att.A)) / scale, abs(nu - att.nu) / max(abs(nu), 1e-300))
+    # and never more digits than the coefficients have
+    least = min(c.digits(n) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp"))
+    err = max(err, 10.0 ** -least)
     return int(min(DOUBLE_DIGITS, max(0, math.floor(-math.log10(max(err, 1e-300))))))
 
 
@@ -247,16 +253,27 @@ def cmd_run(args):
         raise UsageError(str(exc).replace("\n", " ")) from None
     att, t = runs.run(c, A0, args.dF, args.G, kernel=kernel)
     d = _run_digits(att, args.dF, args.G, c)
+    if att.name == "steady deflection" and att.converged:
+        # the attractor is A = 0 exactly; the run's end state is only a point of the transient
+        att.A, att.nu = np.zeros(2, complex), 0.0
     if args.json:
         print(json.dumps(_rounded({"dF": args.dF, "G": args.G, "t": t, "digits": d,
                                    **att.as_dict()}, max(d, 1)), indent=1))
     else:
-        n = max(d, 1)
-        A = ", ".join(f"{z.real:.{n}g}{'+' if z.imag >= 0 else '-'}{abs(z.imag):.{n}g}i"
-                      for z in att.A)
         print(f"attractor: {att.name}{'' if att.converged else ' (not converged)'} at t = {t:.4g}")
-        print(f"  A  = ({A})   nu = {att.nu:.{n}g}   [{d} digits verified: end state of the run "
-              "against Newton on eq. (amplitude steady)]")
+        if not np.any(att.A):
+            print("  A  = 0   nu = 0   (exact: the steady-deflection state)")
+            return 0
+        # d digits relative to |A|: each part shows the digits it has at that absolute quantum
+        scale = float(np.linalg.norm(att.A))
+
+        def part(x):
+            n = d + int(np.floor(np.log10(abs(x) / scale))) + 1 if x else 0
+            return f"{x:.{n}g}" if n >= 1 else "0"
+        A = ", ".join(f"{part(z.real)}{'-' if z.imag < 0 else '+'}{part(abs(z.imag))}i"
+                      for z in att.A)
+        print(f"  A  = ({A})   nu = {att.nu:.{max(d, 1)}g}   [{d} digits verified relative to |A|: "
+              "end state of the run against Newton on eq. (amplitude steady)]")
     return 0
 
 
@@ -277,4 +294,9 @@ def main(argv=None):
                 "figures": cmd_figures}[args.command](args)
     except UsageError as exc:
         print(f"python -m dynamics: {exc}", file=sys.stderr)
+        return 2
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError, RuntimeError, OSError) as exc:
+        # NoConvergence, IntegrationError, overflow or a folder that cannot be written: inputs
+        # outside what the double-precision machinery can do, reported in one line
+        print(f"python -m dynamics: {type(exc).__name__}: {exc}".splitlines()[0], file=sys.stderr)
         return 2

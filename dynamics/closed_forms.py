@@ -232,4 +232,4 @@ def verified_thresholds(coeffs: Coefficients) -> dict:
         out["dF_W_minus_dF_par"] = out["dF_W"] - out["dF_par"]
         return {k: _verified(v) for k, v in out.items()}
     finally:
-        iv.prec = old
+        iv.prec = old   # mpmath's interval context has no workdps(): restore by hand

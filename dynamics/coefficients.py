@@ -1,8 +1,9 @@
 """The amplitude-equation coefficients, read from ``generated/coefficients.json``.
 
-This is the only door through which dynamics sees the derivation: the coefficients of
-eq. (amplitude shear) (alpha, beta, gamma, xi_par, xi_perp), the threshold (Fc, omega), and, when
-present, the double-precision mode data ("modes") used to draw filament shapes.  Values are kept
+This is how dynamics sees the numerics stage's results: the coefficients of eq. (amplitude shear)
+(alpha, beta, gamma, xi_par, xi_perp), the threshold (Fc, omega), and, when present, the
+double-precision mode data ("modes") used to draw filament shapes.  (Besides this file, only the
+documented public function derivation.deflection.ell is used, for Fig. 2's profiles at F != Fc.)  Values are kept
 both as complex doubles (for the dynamics) and as the verified decimal strings (for closed forms
 evaluated in mpmath with the digits actually verified).
 
@@ -153,6 +154,9 @@ def load(path: str | Path | None = None) -> Coefficients:
     path = Path(path) if path is not None else DEFAULT_PATH
     if not path.exists():
         raise CoefficientsMissing(f"{path} not found: run `make derive` to compute the coefficients")
-    with open(path) as f:
-        data = json.load(f)
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path} is not a coefficients JSON file ({exc})") from None
     return from_dict(data, source=str(path))

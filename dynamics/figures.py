@@ -33,6 +33,7 @@ plt.rcParams.update({"font.size": 9, "axes.titlesize": 9, "mathtext.fontset": "c
 
 
 def _save(fig, out, name):
+    """Write ``fig`` as PNG and PDF (atomically) into ``out``; returns the paths."""
     paths = []
     for ext in ("png", "pdf"):
         buf = io.BytesIO()
@@ -76,6 +77,8 @@ def _projection(ax, m, A, G, n=16, tip_color="tab:blue"):
 # Fig. 2: steady deflection
 # ---------------------------------------------------------------------------------------------
 def fig2(c, out):
+    """Fig. 2: steady deflection ell(s; F) for several F (a) and the tip deflection ell(1; F) (b),
+    eqs. (steady bvp, ell solution); the region F > Fc shaded."""
     from derivation.deflection import ell, ell_tip
     Fc = c.real("Fc")
     s = np.linspace(0, 1, 201)
@@ -114,6 +117,8 @@ def fig2(c, out):
 # Fig. 3: linear elliptical whirling cones
 # ---------------------------------------------------------------------------------------------
 def fig3(c, out):
+    """Fig. 3: linear elliptical whirling e^(i omega t) varphi(s) A + c.c. (eq. linear homogeneous
+    threshold) for three A: planar beating, circular whirling, a non-circular ellipse."""
     m = shapes.modes(c)
     amp = 0.12
     cases = [("(a) beating", amp * np.array([1, 0])),
@@ -162,6 +167,8 @@ def _shear_free_data(c, dFs):
 
 
 def fig4(c, out):
+    """Fig. 4: shear-free bifurcation diagram |A| against dF (eqs. beating free, whirling free),
+    line styles from the computed stability; insets: clockwise and counter-clockwise whirling."""
     m = shapes.modes(c)
     dFs = np.linspace(-1, 1, 201)
     triv = [st.stability(np.zeros(2), 0.0, dF, 0.0, c).kind for dF in dFs]
@@ -191,6 +198,8 @@ def fig4(c, out):
 # Fig. 5: transverse beating under longitudinal perturbations
 # ---------------------------------------------------------------------------------------------
 def fig5(c, out):
+    """Fig. 5: growth rates of transverse beating under longitudinal perturbations, the roots of
+    eq. (quadratic ax trans) against the 4x4 eigenvalues; dF_W marked."""
     lp, lw = cf.dF_perp(c), cf.dF_W(c)
     lams = np.linspace(lp, 2.2 * lw, 600)[1:]
     roots = []
@@ -224,6 +233,7 @@ def fig5(c, out):
 # Figs. 6 and 7: with shear
 # ---------------------------------------------------------------------------------------------
 def diagram(c):
+    """The bifurcation diagram with shear (continuation in dF/G^2 with stability), Hopf points added."""
     D = co.bifurcation_diagram(c, *LAM_RANGE, n_points=400)
     hopf = {p.kind: p.lam for p in D.steady.special}
     return D, hopf
@@ -322,6 +332,8 @@ def _panel_shape(ax, c, m, key):
 
 
 def fig6(c, out, D=None):
+    """Fig. 6a-h: bifurcation diagram with shear, eccentricity, major-axis angle and frequency
+    correction of transverse beating and elliptical whirling, and four filament motions."""
     D, hopf = diagram(c) if D is None else D
     m = shapes.modes(c)
     panels = {"a": lambda ax: _panel_a(ax, c, D, hopf), "b": lambda ax: _panel_b(ax, D, hopf),
@@ -344,6 +356,7 @@ def fig6(c, out, D=None):
 
 
 def fig7(c, out, D=None):
+    """Fig. 7: growth rates sigma along the elliptical-whirling branch (Goldstone mode at 0)."""
     D, _ = diagram(c) if D is None else D
     ew = D.whirling_cw
     ev = ew.eigenvalues

@@ -40,6 +40,8 @@ def _final(result):
 # ---------------------------------------------------------------------------------------------
 @dataclass
 class Attractor:
+    """The state a run settled on: its name, amplitude A, frequency correction nu, and how
+    quasi-steady it is (``residual``, ``converged``)."""
     name: str
     A: np.ndarray
     nu: float
@@ -55,6 +57,10 @@ def scales(c, dF, G):
     """(rate, amplitude) scales of the problem: r0 = |gamma dF| + |xi_par| G^2 + |xi_perp| G^2,
     a0 = sqrt(r0 / |alpha + beta|)."""
     r0 = abs(complex(c.gamma) * dF) + (abs(complex(c.xi_par)) + abs(complex(c.xi_perp))) * G * G
+    if not r0 > 0:
+        # at dF = G = 0 the equation is purely cubic: perturbations decay only algebraically, so
+        # there is no time scale on which a run could be judged settled
+        raise ValueError("dF = G = 0: no linear rate sets a time scale for a run (pick dF or G != 0)")
     return r0, np.sqrt(r0 / abs(complex(c.alpha) + complex(c.beta)))
 
 

@@ -127,10 +127,12 @@ def newton_system(x, dF, G, c, fix):
 
 
 def pack(A, nu, fix):
+    """Newton unknowns (three free real parts of Abar with Im A[fix] pinned to 0, then nu)."""
     return np.concatenate([to_real(phase_fix(A, fix))[_unknowns(fix)], [nu]])
 
 
 def unpack(x, fix):
+    """Inverse of :func:`pack`: (Abar, nu)."""
     y = np.zeros(4)
     y[_unknowns(fix)] = x[:3]
     return to_complex(y), x[3]
@@ -258,6 +260,7 @@ class State:
 
 
 def make_state(name, A, nu, dF, G, c):
+    """A named quasi-steady state with its stability (4x4 linearisation eigenvalues)."""
     return State(name, np.asarray(A, dtype=complex), float(nu), float(dF), float(G),
                  stability(A, nu, dF, G, c))
 
@@ -347,14 +350,39 @@ def perturbed(c, rel, rng):
                               for k, n in enumerate(names)})
 
 
+def _componentwise(A, B):
+    """Largest relative difference of the printed real parts of B against those of A."""
+    y, yo = to_real(A), to_real(B)
+    big = np.abs(y) > ZERO_PART * np.max(np.abs(y))
+    return float(np.max(np.abs(yo - y)[big] / np.abs(y)[big])) if np.any(big) else 0.0
+
+
+def _newton_floor(s, dF, G, c, rel=1e-7, seed=1):
+    """Relative scatter of the state when Newton's method is restarted from a perturbed guess:
+    the rounding floor of the solve itself (it grows where |A| is tiny against the rates)."""
+    if not np.any(s.A):
+        return 0.0
+    rng = np.random.default_rng(seed)
+    A0 = s.A * (1 + rel * (rng.uniform(-1, 1, 2) + 1j * rng.uniform(-1, 1, 2)))
+    try:
+        A, nu = solve(A0, s.nu * (1 + rel), dF, G, c)
+    except NoConvergence:
+        return np.inf
+    A = A * np.exp(1j * np.angle(np.vdot(A, s.A)))      # the phase is arbitrary: align it
+    scale = max(abs(s.nu), np.max(np.abs(s.stability.eigenvalues)), 1e-300)
+    return max(_componentwise(s.A, A), abs(nu - s.nu) / scale)
+
+
 def state_digits(c, dF, G, found, max_digits=12, rel=1e-9, trials=2, seed=0):
-    """Significant digits of each state in ``found`` (from :func:`states_at`) that survive the
-    rounding of the coefficients to double precision.
+    """Significant digits of each state in ``found`` (from :func:`states_at`) that survive both
+    the error of the coefficients and the rounding floor of the solve.
 
     The sensitivity kappa = (relative change of (A, nu, sigma)) / rel is measured by re-solving
-    with the coefficients perturbed by ``rel``; the error is then about kappa * eps, and the digits
-    are those left by 100 kappa eps (a factor 10 was one digit optimistic next to dF_W), capped at ``max_digits`` (near a bifurcation kappa grows and
-    fewer digits are claimed).  Returns {name: digits}.
+    with the coefficients perturbed by ``rel``; their error is max(double eps, 10^-d) for
+    coefficients verified to d digits, so the state's error is about kappa times that.  Newton's
+    own floor is measured by restarting it from a perturbed guess.  The digits claimed are those
+    left by 100 kappa eps_c (a factor 10 was one digit optimistic next to dF_W) and by 10 x the
+    restart scatter, capped at ``max_digits``.  Returns {name: digits}.
     """
     rng = np.random.default_rng(seed)
     kappa = {s.name: 1.0 for s in found}
@@ -365,15 +393,21 @@ def state_digits(c, dF, G, found, max_digits=12, rel=1e-9, trials=2, seed=0):
             if o is None:
                 kappa[s.name] = np.inf
                 continue
-            # componentwise: every real part printed (those above ZERO_PART * |A|) counts
-            y, yo = to_real(s.A), to_real(o.A)
-            big = np.abs(y) > ZERO_PART * np.max(np.abs(y))
-            dA = float(np.max(np.abs(yo - y)[big] / np.abs(y)[big])) if np.any(big) else 0.0
+            dA = _componentwise(s.A, o.A)
             rs = max(np.max(np.abs(s.stability.eigenvalues)), abs(s.nu), 1e-300)
             dnu = abs(o.nu - s.nu) / rs
             dev = np.max(np.abs(np.sort_complex(o.stability.eigenvalues)
                                 - np.sort_complex(s.stability.eigenvalues))) / rs
             kappa[s.name] = max(kappa[s.name], max(dA, dnu, dev) / rel)
     eps = np.finfo(float).eps
-    return {n: int(min(max_digits, max(0, np.floor(-np.log10(100 * k * eps))))) if np.isfinite(k)
-            else 0 for n, k in kappa.items()}
+    digits_of = getattr(c, "digits", None)
+    if digits_of is not None:
+        least = min(digits_of(n) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp"))
+        eps = max(eps, 10.0 ** -least)
+    out = {}
+    for s in found:
+        err = 100 * kappa[s.name] * eps
+        err = max(err, 10 * _newton_floor(s, dF, G, c))
+        out[s.name] = (int(min(max_digits, max(0, np.floor(-np.log10(err)))))
+                       if np.isfinite(err) and err > 0 else (max_digits if err == 0 else 0))
+    return out

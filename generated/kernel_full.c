@@ -5,7 +5,7 @@
  * Source:  amplitude_equation.json
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      8facb1986348dff2680e98d230704365b63f28a58421424e4ccef5fdedeb018a
+ * Emitter sha256:      882d0ecd57f20d98ae2ef1661e0735365b06944357daf5aad8d35103acecbbdc
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian

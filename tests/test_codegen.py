@@ -307,7 +307,6 @@ def test_default_kernel_source_is_regenerated_only_when_the_equation_changes(mon
     from derivation import artifacts
     monkeypatch.setattr(artifacts, "GENERATED", tmp_path)
     eq = af.write_fixture(tmp_path / "amplitude_equation.json")
-    monkeypatch.setattr(emit, "DEFAULT_EQUATION", eq)
     monkeypatch.setattr(kmod, "_SOURCE_CACHE", {})
     k = Kernel("planar")
     c_file = tmp_path / "kernel_planar.c"

@@ -11,12 +11,15 @@ from derivation import reference, trees
 from derivation.artifacts import GENERATED
 
 from fixtures.paper_values import PRINTED as PAPER  # noqa: E402
+
+# the hand-typed appendix quadratures: these tests check the evaluator on the paper's own forms
+REF = reference.DOCUMENT
 from fixtures.paper_values import significant_digits as sig  # noqa: E402
 
 
 @pytest.fixture(scope="module")
 def d15():
-    return C.compute(digits=15)
+    return C.compute(digits=15, doc=REF)
 
 
 def test_every_printed_digit_of_the_paper_is_reproduced(d15):
@@ -32,7 +35,7 @@ def test_every_printed_digit_of_the_paper_is_reproduced(d15):
 def test_precisions_15_50_200_1000_agree_on_common_digits(d15):
     runs = {15: d15}
     for d in (50, 200, 1000):
-        runs[d] = C.compute(digits=d)
+        runs[d] = C.compute(digits=d, doc=REF)
     best = runs[1000].values
     with mp.workdps(1100):
         for d, r in runs.items():
@@ -48,7 +51,7 @@ def test_closed_form_and_mpmath_quad_agree_to_18_digits_at_20():
     """The two routes share only the trees and the modes: exact exponential quadrature against
     mpmath.quad with ell_c from the printed trigonometric form."""
     names = ["Lambda"] + list(C.NAMES)
-    closed = C.compute(names, digits=20)
+    closed = C.compute(names, digits=20, doc=REF)
     quad = C.quad_values(reference.DOCUMENT, names, 24)
     with mp.workdps(30):
         for n in ["Fc", "omega"] + names:
@@ -73,23 +76,23 @@ def test_subset_builds_only_what_it_needs(monkeypatch):
     def no_ell(*a, **k):
         raise AssertionError("ell_c built for a request that does not use it")
     monkeypatch.setattr(deflection, "ell_modes", no_ell)
-    r = C.compute(["gamma"], digits=20)
+    r = C.compute(["gamma"], digits=20, doc=REF)
     assert r.fields == ["adjoint", "varphi"]
     assert set(r.values) == {"Fc", "omega", "gamma"}
     assert "ell" not in r.modes
-    sf = C.compute(digits=20, shear_free=True)
+    sf = C.compute(digits=20, shear_free=True, doc=REF)
     assert set(sf.values) == {"Fc", "omega", "Lambda", "alpha", "beta", "gamma"}
     with pytest.raises(ValueError, match="shear-free"):
-        C.compute(["xi_par"], digits=20, shear_free=True)
+        C.compute(["xi_par"], digits=20, shear_free=True, doc=REF)
     monkeypatch.undo()
-    full = C.compute(["xi_perp"], digits=20)
+    full = C.compute(["xi_perp"], digits=20, doc=REF)
     assert "ell" in full.fields and "ell" in full.modes
 
 
 def test_threshold_only_request_builds_no_fields(monkeypatch):
     from derivation import linear
     monkeypatch.setattr(linear, "eigenfunction", lambda *a: (_ for _ in ()).throw(AssertionError))
-    r = C.compute([], digits=30)
+    r = C.compute([], digits=30, doc=REF)
     assert set(r.values) == {"Fc", "omega"} and r.fields == []
 
 
@@ -109,11 +112,11 @@ def test_drag_symbol_is_substituted_and_reference_is_c_one_half():
     doc = {"schema": 1, "drag": "c", "shear": False,
            "coefficients": {"gamma": ["mul", ["sym", "c"], gamma]}}
     a = C.compute(["gamma"], digits=20, drag="0.3", doc=doc)
-    b = C.compute(["gamma"], digits=20)
+    b = C.compute(["gamma"], digits=20, doc=REF)
     with mp.workdps(30):
         assert abs(a.raw["gamma"] - mp.mpf("0.3") * b.raw["gamma"]) < mp.mpf(10) ** -20
     with pytest.raises(ValueError, match="drag"):
-        C.compute(["gamma"], digits=20, drag="0.3")            # reference trees are c = 1/2
+        C.compute(["gamma"], digits=20, drag="0.3", doc=REF)            # reference trees are c = 1/2
     assert C.parse_drag("3/10") == Fraction(3, 10)
     for bad in ("1", "-0.1", "abc"):
         with pytest.raises(ValueError):
@@ -121,7 +124,7 @@ def test_drag_symbol_is_substituted_and_reference_is_c_one_half():
 
 
 def test_modes_for_downstream_stages_reconstruct_varphi():
-    r = C.compute(["xi_perp"], digits=20)
+    r = C.compute(["xi_perp"], digits=20, doc=REF)
     vp = r.modes["varphi"]
     tip = sum(complex(*c) * __import__("cmath").exp(complex(*k)) for k, c in zip(vp["roots"], vp["coefs"]))
     assert abs(tip - 1) < 1e-12                                   # varphi(1) = 1

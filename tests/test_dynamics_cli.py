@@ -61,11 +61,20 @@ def test_states_json(coef_file, capsys):
             assert abs(round(part / q) - part / q) < 1e-3
 
 
-def test_states_digits_drop_near_a_hopf_point(coef_file, capsys):
+def test_states_claim_no_more_digits_than_the_coefficients_have(coef_file, capsys):
+    """With the paper's printed coefficients (5-6 digits) no state can be known to more digits."""
+    cli.main(["--coefficients", coef_file, "states", "--dF", "0.02", "--G", "1", "--json"])
+    doc = json.loads(capsys.readouterr().out)
+    assert all(s["digits"] <= 5 for s in doc["states"])
+
+
+def test_states_digits_drop_near_a_hopf_point(capsys):
     """Longitudinal beating just above dF_par is ill-conditioned (B ~ (dF - dF_par)^(1/2)):
-    fewer digits are claimed there than far from it."""
+    fewer digits are claimed there than far from it (50-digit coefficients: double precision is
+    the limit far from it)."""
     from dynamics import closed_forms as cf
     from dynamics.coefficients import load
+    coef_file = str(DEFAULT_PATH)
     lp = cf.dF_par(load(coef_file))
     digits = {}
     for dF in (lp * (1 + 1e-8), 0.02):
