@@ -294,23 +294,42 @@ static inline double lc_eta(const double *y, const double *f, double *omega)
     return nd / (nq * *omega);
 }
 
-/* Growable record of accepted steps (malloc'd here, released by the caller with sf_free). */
+/* Record of accepted steps. The caller may lend buffers (external = 1, cap rows): a typical run
+ * then fills them and no second call is needed to fetch it, which matters for short runs where
+ * the Python round trip costs as much as the integration. On overflow the record moves to memory
+ * malloc'd here (external = 0), released by sf_record_take. */
 typedef struct {
     double *t, *y;
     long n, cap;
+    int external;
 } sf_record;
 
 static int record_push(sf_record *rec, double t, const double *y)
 {
     if (rec->n == rec->cap) {
         long cap = rec->cap ? 2 * rec->cap : 256;
-        double *nt = realloc(rec->t, sizeof(double) * cap);
-        if (!nt)
-            return 0;
+        double *nt, *ny;
+        if (rec->external) {
+            nt = malloc(sizeof(double) * cap);
+            ny = malloc(sizeof(double) * N * cap);
+            if (!nt || !ny) {
+                free(nt);
+                free(ny);
+                return 0;
+            }
+            memcpy(nt, rec->t, sizeof(double) * rec->n);
+            memcpy(ny, rec->y, sizeof(double) * N * rec->n);
+            rec->external = 0;
+        } else {
+            nt = realloc(rec->t, sizeof(double) * cap);
+            if (!nt)
+                return 0;
+            rec->t = nt;
+            ny = realloc(rec->y, sizeof(double) * N * cap);
+            if (!ny)
+                return 0;
+        }
         rec->t = nt;
-        double *ny = realloc(rec->y, sizeof(double) * N * cap);
-        if (!ny)
-            return 0;
         rec->y = ny;
         rec->cap = cap;
     }
@@ -329,10 +348,13 @@ void sf_record_take(sf_record *rec, double *out)
         out[k * (N + 1)] = rec->t[k];
         memcpy(out + k * (N + 1) + 1, rec->y + k * N, sizeof(double) * N);
     }
-    free(rec->t);
-    free(rec->y);
+    if (!rec->external) {
+        free(rec->t);
+        free(rec->y);
+    }
     rec->t = rec->y = NULL;
     rec->n = rec->cap = 0;
+    rec->external = 0;
 }
 
 /*

@@ -44,10 +44,15 @@ MESSAGES = {
 _NOPT = 8
 
 
+_RECORD_ROWS = 512    # accepted steps that fit the lent buffers (a limit-cycle run takes ~100)
+
+
 class _Record(ctypes.Structure):
     """sf_record of dop853.c: the accepted steps, malloc'd by the integrator."""
-    _fields_ = [("t", ctypes.POINTER(ctypes.c_double)), ("y", ctypes.POINTER(ctypes.c_double)),
-                ("n", ctypes.c_long), ("cap", ctypes.c_long)]
+    # addresses as void pointers: a record is built around caller buffers on every call, and
+    # POINTER(c_double) fields would cost a conversion each
+    _fields_ = [("t", ctypes.c_void_p), ("y", ctypes.c_void_p),
+                ("n", ctypes.c_long), ("cap", ctypes.c_long), ("external", ctypes.c_int)]
 
 
 class IntegrationError(RuntimeError):
@@ -186,6 +191,13 @@ class Kernel:
 
     def __repr__(self):
         return f"Kernel({self.scene!r}, dim={self.dim}, library={self.library.name})"
+
+    def _record_buffers(self):
+        rb = getattr(self._tls, "rec", None)
+        if rb is None:
+            tb, yb = np.empty(_RECORD_ROWS), np.empty((_RECORD_ROWS, self.dim))
+            rb = self._tls.rec = (tb, yb, tb.ctypes.data, yb.ctypes.data)
+        return rb
 
     def _workspace(self):
         ws = getattr(self._tls, "ws", None)
@@ -340,11 +352,17 @@ class Kernel:
                                         base + 8 * o_out)
             t_out, y_out = te, ye
         else:
-            rec = _Record()
+            # lend the integrator this thread's record buffers (addresses known: no per-call
+            # allocation) for a typical run; a longer run moves to memory of its own
+            tb, yb, ta, ya = self._record_buffers()
+            rec = _Record(ta, ya, 0, _RECORD_ROWS, 1)
             st = self._lib.sf_integrate(*args, None, 0, None, ctypes.byref(rec), base + 8 * o_out)
-            buf = np.empty((rec.n, dim + 1))
-            self._lib.sf_record_take(ctypes.byref(rec), buf.ctypes.data)
-            t_out, y_out = buf[:, 0], buf[:, 1:]
+            if rec.external:
+                t_out, y_out = tb[:rec.n].copy(), yb[:rec.n].copy()
+            else:
+                buf = np.empty((rec.n, dim + 1))
+                self._lib.sf_record_take(ctypes.byref(rec), buf.ctypes.data)
+                t_out, y_out = buf[:, 0], buf[:, 1:]
         out = ws[o_out:o_out + dim + 6].copy()
         res = Trajectory(t=t_out, y=y_out, status=int(st), t_final=float(out[dim]),
                          y_final=out[:dim], nfev=int(out[dim + 1]), nstep=int(out[dim + 2]),
