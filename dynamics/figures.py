@@ -37,7 +37,10 @@ def _save(fig, out, name):
     paths = []
     for ext in ("png", "pdf"):
         buf = io.BytesIO()
-        fig.savefig(buf, format=ext, dpi=200 if ext == "png" else None, bbox_inches="tight")
+        # no creation date in the PDF: the same data give the same bytes
+        meta = {"CreationDate": None} if ext == "pdf" else {}
+        fig.savefig(buf, format=ext, dpi=200 if ext == "png" else None, bbox_inches="tight",
+                    metadata=meta)
         path = Path(out) / f"{name}.{ext}"
         atomic_write_bytes(path, buf.getvalue())
         paths.append(path)
