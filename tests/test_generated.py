@@ -43,9 +43,13 @@ def regenerated(tmp_path_factory):
     out = tmp_path_factory.mktemp("generated")
     _run("derivation", "derive", "--out", str(out), "--force")
     _run("derivation", "derive", "--shear-free", "--out", str(out), "--force")
+    # regenerate exactly the request recorded in the file (digits, drag, subset, shear-free)
     committed = json.loads((GENERATED / "coefficients.json").read_text())["inputs"]
+    extra = (["--only", ",".join(committed["only"])] if committed.get("only") else []) + \
+        (["--shear-free"] if committed.get("shear_free") else [])
     _run("derivation", "coefficients", "--digits", str(committed["digits"]),
-         "--drag", committed["drag"], "--integrands", str(out / "integrands.json"), "--out", str(out))
+         "--drag", committed["drag"], "--integrands", str(out / "integrands.json"), "--out", str(out),
+         *extra)
     _run("codegen", "emit", "--equation", str(out / "amplitude_equation.json"), "--out", str(out))
     return out
 
@@ -65,6 +69,8 @@ def test_regenerating_reproduces_artefact(regenerated, name):
 def test_committed_coefficients_are_the_full_set():
     """The committed coefficients.json is the main job's output (every coefficient, drag 1/2)."""
     doc = json.loads((GENERATED / "coefficients.json").read_text())
-    assert doc["inputs"]["only"] is None and not doc["inputs"]["shear_free"]
-    assert doc["inputs"]["drag"] == "1/2"
+    hint = ("generated/coefficients.json holds a subset or variant request "
+            f"({doc['inputs']}); `make derive` restores the main job's output (from cache)")
+    assert doc["inputs"]["only"] is None and not doc["inputs"]["shear_free"], hint
+    assert doc["inputs"]["drag"] == "1/2", hint
     assert set(doc["values"]) >= {"Fc", "omega", "alpha", "beta", "gamma", "xi_par", "xi_perp"}
