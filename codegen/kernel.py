@@ -318,10 +318,7 @@ class Kernel:
         (|A| < ``decay``); t_eval points after an event are NaN. Error statuses (non-finite state,
         step budget, step underflow) raise IntegrationError unless ``raise_on_error`` is False.
         """
-        if not (rtol > 0 and rtol < np.inf):
-            raise ValueError(f"rtol must be positive, got {rtol}")
-        if not (atol >= 0 and atol < np.inf):
-            raise ValueError(f"atol must be non-negative, got {atol}")
+        self._check_tolerances(rtol, atol)
         y0 = np.asarray(y0, dtype=np.float64)
         p = np.asarray(p, dtype=np.float64)
         dim = self.dim

@@ -138,21 +138,29 @@ def _own_forcing(o):
 
 
 # --- O(eps) ----------------------------------------------------------------------------------
-def split_parts(expr):
-    """Split an O(eps) expression by origin: {"WW", "GW", "GG", "chi"} (degree in W and g)."""
-    out = {k: S.Zero for k in PARTS}
+def _split_by_origin(expr, parts, origin, order):
+    """Sum the terms of ``expr`` by origin; ``origin(term, (W degree, g degree))`` names a term's
+    part, or None for a term that cannot occur at this order (an error in the derivation)."""
+    out = {k: S.Zero for k in parts}
     for term in Add.make_args(expand(expr)):
         if term == 0:
             continue
-        gd = sp.degree(term, g) if term.has(g) else 0
-        wd = w_degree(term)
-        key = {(2, 0): "WW", (1, 1): "GW", (0, 2): "GG"}.get((wd, gd))
-        if term.has(chi):
-            key = "chi" if (wd, gd) == (0, 0) else None
+        key = origin(term, (w_degree(term), sp.degree(term, g) if term.has(g) else 0))
         if key is None:
-            raise DerivationError(f"unexpected O(eps) term {term}")
+            raise DerivationError(f"unexpected {order} term {term}")
         out[key] += term
     return out
+
+
+def _first_order_origin(term, degrees):
+    if term.has(chi):
+        return "chi" if degrees == (0, 0) else None
+    return {(2, 0): "WW", (1, 1): "GW", (0, 2): "GG"}.get(degrees)
+
+
+def split_parts(expr):
+    """Split an O(eps) expression by origin: {"WW", "GW", "GG", "chi"} (degree in W and g)."""
+    return _split_by_origin(expr, PARTS, _first_order_origin, "O(eps)")
 
 
 @lru_cache(maxsize=None)
@@ -315,24 +323,18 @@ def fundamental_forcing(shear=True):
 FUNDAMENTAL_PARTS = ("dW", "chi", "WWW", "GGW")
 
 
-def _split_fundamental(expr):
+def _fundamental_origin(term, degrees):
     from .symbols import dW_x, dW_y
-    out = {k: S.Zero for k in FUNDAMENTAL_PARTS}
-    for term in Add.make_args(expand(expr)):
-        if term == 0:
-            continue
-        gd = sp.degree(term, g) if term.has(g) else 0
-        wd = w_degree(term)
-        if term.has(dW_x, dW_y):
-            key = "dW" if (wd, gd) == (1, 0) and not term.has(chi) else None
-        elif term.has(chi):
-            key = "chi" if (wd, gd) == (1, 0) else None
-        else:
-            key = {(3, 0): "WWW", (1, 2): "GGW"}.get((wd, gd))
-        if key is None:
-            raise DerivationError(f"unexpected O(eps^3/2) fundamental term {term}")
-        out[key] += term
-    return out
+    if term.has(dW_x, dW_y):
+        return "dW" if degrees == (1, 0) and not term.has(chi) else None
+    if term.has(chi):
+        return "chi" if degrees == (1, 0) else None
+    return {(3, 0): "WWW", (1, 2): "GGW"}.get(degrees)
+
+
+def _split_fundamental(expr):
+    return _split_by_origin(expr, FUNDAMENTAL_PARTS, _fundamental_origin,
+                            "O(eps^3/2) fundamental")
 
 
 def fundamental_parts(shear=True):
