@@ -1,5 +1,7 @@
 # Two commands set everything up on a fresh machine:
-#   make derive   -- create .venv, install the package, run the pipeline (derive -> coefficients -> kernel C)
+#   make derive   -- create .venv, install the package, run the main job
+#                    (derive -> coefficients, proven -> kernel C, compiled), then report whether
+#                    it reproduced the committed generated/ files
 #   make test     -- run the test suite (installs what it needs first)
 PYTHON  ?= python3
 VENV    := .venv
@@ -13,19 +15,26 @@ DIGITS  ?= 50
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,balls]'
+	@# the build backend's only warning is a tip that folders named like the packages take
+	@# precedence on import: here they are the packages (editable install), so it is silenced
+	PYTHONWARNINGS=ignore $(PY) -m pip install --quiet -e '.[test]'
 	touch $@
 
 $(BSTAMP): $(STAMP)
-	$(PY) -m pip install --quiet -e '.[test,balls,bench]'
+	PYTHONWARNINGS=ignore $(PY) -m pip install --quiet -e '.[test,bench]'
 	touch $@
 
 env: $(STAMP)
 
+# The main job: the only writer of the tracked generated/ files.
 derive: $(STAMP)
-	$(PY) -m derivation all --digits $(DIGITS) --prove
+	$(PY) -m derivation derive
 	$(PY) -m derivation derive --shear-free
-	$(PY) -m codegen emit
+	$(PY) -m numerics coefficients --digits $(DIGITS) --prove --main-job
+	$(PY) -m codegen emit --build
+	@if git diff --quiet -- generated 2>/dev/null; then \
+	  echo "make derive: reproduced the committed generated/ files byte for byte"; \
+	else echo "make derive: generated/ differs from the commit:"; git diff --stat -- generated; fi
 
 test: $(STAMP)
 	$(PY) -m pytest -q
@@ -35,6 +44,7 @@ bench: $(BSTAMP)
 
 figures: $(STAMP)
 	$(PY) -m dynamics figures --out figures
+	$(PY) -m fullmodel figures --out figures
 
 # optional: typeset the derivation document (needs pdflatex; not part of derive or test)
 pdf:

@@ -25,10 +25,10 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__)
 
 from mpmath import mp
 
-from derivation import coefficients as C
-from derivation import trees
-from derivation.artifacts import GENERATED, atomic_write_text
-from derivation.reference import DOCUMENT
+from numerics import coefficients as C
+from numerics import trees
+from artifacts import GENERATED, atomic_write_text
+from crosscheck.appendix_integrands import DOCUMENT
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "results" / "coefficients.md"
@@ -55,8 +55,8 @@ def cold_cli(digits, integrands):
 def quad_in_subprocess(dps):
     """(seconds, values as strings) of one mpmath.quad evaluation, or None on timeout."""
     code = (
-        "import time, json; from mpmath import mp; from derivation import coefficients as C; "
-        "from derivation.reference import DOCUMENT; from derivation import linear; "
+        "import time, json; from mpmath import mp; from numerics import coefficients as C; "
+        "from crosscheck.appendix_integrands import DOCUMENT; from numerics import linear; "
         f"mp.dps = {dps}; linear.threshold(); "            # threshold outside the timing
         "t = time.perf_counter(); "
         f"v = C.quad_values(DOCUMENT, {NAMES!r}, {dps}); "
@@ -77,7 +77,7 @@ def quad_in_subprocess(dps):
 def main():
     lines = ["# Coefficients: closed form vs mpmath.quad", "",
              "Whole set Fc, omega, Lambda, alpha, beta, gamma, xi_par, xi_perp from the reference "
-             "trees (derivation/reference.py).", "",
+             "trees (crosscheck/appendix_integrands.py).", "",
              "## Closed form with verification (two working precisions), in one process", "",
              "Reference trees, and the derived trees (generated/integrands.json, the default "
              "input of the command line) when present.", "",
@@ -114,7 +114,7 @@ def main():
     for d in (15, 20, 50):
         dps = d + 5
         with mp.workdps(dps):
-            from derivation import linear
+            from numerics import linear
             linear.threshold()
         closed, tc = timed(C.closed_form_values, DOCUMENT, NAMES, dps)
         tc = min([tc] + [timed(C.closed_form_values, DOCUMENT, NAMES, dps)[1] for _ in range(4)])

@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 from mpmath import mp
 
-from derivation import deflection as D
-from derivation import linear as L
-from derivation.artifacts import atomic_write_text
+from numerics import deflection as D
+from numerics import linear as L
+from artifacts import atomic_write_text
 
 OUT = Path(__file__).resolve().parent / "results" / "deflection.md"
 

@@ -16,7 +16,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from derivation.artifacts import atomic_write_text  # noqa: E402
+from artifacts import atomic_write_text  # noqa: E402
 from dynamics import closed_forms as cf  # noqa: E402
 from dynamics import coefficients, continuation, runs  # noqa: E402
 

@@ -28,7 +28,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from codegen import reference  # noqa: E402
+from crosscheck import amplitude_equation as reference  # noqa: E402
 from codegen.kernel import Kernel  # noqa: E402
 from derivation import artifacts  # noqa: E402
 

@@ -4,7 +4,7 @@ Run from the project root as ``.venv/bin/python -m bench.stress`` (optionally wi
 numbers, e.g. ``-m bench.stress 1 4``; the file is written only when every section runs).
 
 1. steady deflection ell(s; F) in double precision against 60-digit mpmath, F from 1e-16 to 1e6,
-   and at the series/direct switch points of the E_m functions inside derivation.deflection;
+   and at the series/direct switch points of the E_m functions inside numerics.deflection;
 2. linear theory: eigenvalues(F, 4) (time, Newton-step residual, digits), also at the merger of
    the two leading real eigenvalues; threshold() digits against a 6000-digit value;
 3. coefficients.compute on generated/integrands.json: verified digits, attempts (guard doubling),
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from mpmath import mp
 
-from derivation.artifacts import atomic_write_text
+from artifacts import atomic_write_text
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "bench" / "results" / "stress.md"
@@ -65,7 +65,7 @@ def _ell_refs(D, s_values, F, dps=60):
 
 
 def section_deflection():
-    from derivation import deflection as D
+    from numerics import deflection as D
     lines, findings = ["## 1. Steady deflection ell(s; F): double precision against 60-digit mpmath", ""], []
     s_uni = np.linspace(0, 1, 201)[1:]
     s_clamp = np.logspace(-6, -2, 9)
@@ -130,7 +130,7 @@ def section_deflection():
 
     # switch points: E_3 series below |y| = 2.5, E_4 below 4, E_5 below 5 (deflection._SERIES_BELOW)
     sw = dict(D._SERIES_BELOW)
-    lines += [f"### Series/direct switches (derivation.deflection._SERIES_BELOW = {sw})", "",
+    lines += [f"### Series/direct switches (numerics.deflection._SERIES_BELOW = {sw})", "",
               "E_m(y) alone (double, private `_E`) against 60 digits, |y| = y_switch (1 + delta):", "",
               "| m | y_switch | max rel err, delta in +-[1e-14, 1e-2] (26 points) | rel err at delta = -1e-14 | at +1e-14 |",
               "|---|---:|---:|---:|---:|"]
@@ -202,7 +202,7 @@ def _merger_point(L):
 
 
 def section_linear():
-    from derivation import linear as L
+    from numerics import linear as L
     lines, findings = ["## 2. Linear theory: eigenvalues(F, n=4) and threshold()", ""], []
     lam_m, F_m = _merger_point(L)
     Fm = float(F_m)
@@ -294,8 +294,8 @@ def _im_beta_zero(C, doc, dps=200):
 
 
 def section_coefficients():
-    from derivation import coefficients as C
-    from derivation import trees as T
+    from numerics import coefficients as C
+    from numerics import trees as T
     lines, findings = ["## 3. Coefficients: compute(None, d, '1/2', generated/integrands.json)", ""], []
     doc = T.load(ROOT / "generated" / "integrands.json")
     t = time.perf_counter()
@@ -385,7 +385,7 @@ def section_coefficients():
     if fails_zero:
         good = [z for z in zero_rows if z[3] >= 30]
         g = min(good, key=lambda z: float(z[1]))
-        findings.append("BUG/limitation (derivation.coefficients.compute): near the drag c* = 0.12438936... where "
+        findings.append("BUG/limitation (numerics.coefficients.compute): near the drag c* = 0.12438936... where "
                         f"Im beta = 0, the guard doubling recovers all 30 requested digits down to |Im beta| = {g[1]} "
                         f"(c* to {g[0]} decimals, {g[2]} attempts), but for "
                         + ", ".join(f"c* to {n} decimals (|Im beta| = {imb}) beta comes back with {dg} digits"
@@ -402,7 +402,7 @@ def section_coefficients():
 # 4. kernel
 # ----------------------------------------------------------------------------------------------
 def section_kernel():
-    from codegen import reference
+    from crosscheck import amplitude_equation as reference
     from codegen.kernel import IntegrationError, Kernel
     from dynamics.coefficients import load
     lines, findings = ["## 4. Kernel: Kernel('full'), coefficients from dynamics.coefficients.load()", ""], []
@@ -479,8 +479,8 @@ def section_kernel():
         huge[(dFh, Gh)] = run(f"dF = {dFh:g}, G = {Gh:g}, t_end = 1", [0.01, 0, 0.003, 0.002], c.params(dFh, Gh), t_end=1.0)
 
     # a physical case: drag c = 0.9 (beta_r > 0) -> circularly polarised states grow without bound
-    from derivation import coefficients as C
-    from derivation import trees as T
+    from numerics import coefficients as C
+    from numerics import trees as T
     doc = T.load(ROOT / "generated" / "integrands.json")
     r9 = C.compute(None, 20, "0.9", doc)
     p9 = np.array([float(part(r9.raw[n])) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp")

@@ -1,63 +1,156 @@
 """``python -m codegen emit``: write generated/kernel_<scene>.c from generated/amplitude_equation.json.
 
 Options: ``--equation PATH`` (default generated/amplitude_equation.json), ``--out DIR`` (default
-generated/), ``--scene NAME`` (repeatable; default all of full, shear_free, planar), ``--build``
-(also compile each kernel into the generated/lib cache).
+generated/), ``--scene NAME`` (repeatable; default all of full, shear_free, planar), ``--force``
+(emit even if current), ``--build`` (also compile each kernel into the generated/lib cache).
+
+Bad input (a missing or malformed equation, an ``--out`` that is a file or not writable) gets one
+line ``codegen: error: ...`` on stderr and exit status 2, with nothing written; Ctrl-C gets one
+line and exit status 130. Every scene is emitted in memory before the first file is written, and
+each file is replaced atomically, so concurrent runs never leave a half-written kernel.
 """
 import argparse
+import os
+import signal
 import sys
+import threading
+from contextlib import contextmanager
+from pathlib import Path
 
 from . import sources as _sources
 
 
+class _UsageError(Exception):
+    """Bad input: reported as one line and exit status 2."""
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line on stderr, exit status 2 (project convention)
-        print(f"codegen: {message}", file=sys.stderr)
+        print(f"codegen: error: {message}", file=sys.stderr)
         raise SystemExit(2)
 
 
-def main(argv=None):
+def _parser():
     ap = _Parser(prog="python -m codegen", description="amplitude equation -> C kernels")
-    sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser)
-    e = sub.add_parser("emit", help="write generated/kernel_<scene>.c")
-    e.add_argument("--equation", default=None)
-    e.add_argument("--out", default=None)
-    e.add_argument("--scene", action="append", choices=_sources.SCENES)
-    e.add_argument("--build", action="store_true", help="also compile the kernels")
+    sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser, metavar="COMMAND")
+    e = sub.add_parser(
+        "emit", help="write kernel_<scene>.c from the amplitude equation",
+        description="Emit the C kernels (right-hand side, Jacobian, linearisation, steady "
+                    "residual) of eq. (amplitude shear); a kernel whose recorded hashes match "
+                    "the equation and the emitter is left alone.")
+    e.add_argument("--equation", default=None, metavar="PATH",
+                   help="amplitude-equation JSON to read (default: "
+                        "generated/amplitude_equation.json)")
+    e.add_argument("--out", default=None, metavar="DIR",
+                   help="folder to write kernel_<scene>.c into, created if missing (default: "
+                        "generated/); every file written is named on stdout")
+    e.add_argument("--scene", action="append", choices=_sources.SCENES,
+                   help="scene to emit; repeat for several (default: all of "
+                        + ", ".join(_sources.SCENES) + ")")
+    e.add_argument("--build", action="store_true",
+                   help="also compile each kernel into the generated/lib cache")
     e.add_argument("--force", action="store_true", help="emit even if the C files are current")
+    return ap
+
+
+def _check_out(out: Path, scenes):
+    """Refuse an --out that cannot take the files, before anything is computed or written."""
+    probe = out
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if not probe.is_dir():
+        where = "is a file" if probe == out else f"lies under {probe}, which is a file"
+        raise _UsageError(f"--out {out}: {where}, not a folder")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise _UsageError(f"--out {out}: {probe} is not writable")
+    for scene in scenes:
+        target = _sources.kernel_path(scene, out)
+        if target.exists() and not target.is_file():
+            raise _UsageError(f"--out {out}: {target.name} exists and is not a file")
+
+
+@contextmanager
+def _sigint_deferred():
+    """Hold Ctrl-C while the files are written (milliseconds), so that an interrupt leaves either
+    all of them or none replaced; it is raised once they are."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught = []
+    old = signal.signal(signal.SIGINT, lambda *_: caught.append(True))
     try:
-        args = ap.parse_args(argv)
-    except SystemExit as exc:
-        return int(exc.code or 0)
-    scenes = tuple(args.scene or _sources.SCENES)
-    current = [s for s in scenes
-               if not args.force and _sources.is_current(s, args.equation, args.out)]
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if caught:
+        raise KeyboardInterrupt
+
+
+def _run(args, written):
+    scenes = tuple(dict.fromkeys(args.scene or _sources.SCENES))
+    eq = Path(args.equation) if args.equation is not None else _sources.default_equation()
+    out = Path(args.out) if args.out is not None else None
+    try:
+        _sources.read_equation_document(eq)
+    except (FileNotFoundError, _sources.EquationFormatError) as exc:
+        raise _UsageError(str(exc)) from None
+    current = [s for s in scenes if not args.force and _sources.is_current(s, eq, out)]
     stale = [s for s in scenes if s not in current]
-    paths = [_sources.kernel_path(s, args.out) for s in current]
+    if stale:       # a read-only checkout whose kernels are current is fine
+        _check_out(_sources.kernel_path(stale[0], out).parent, stale)
+    paths = [_sources.kernel_path(s, out) for s in current]
     for p in paths:
         print(f"current {p} (same expression and emitter sha256; nothing recomputed)")
     if stale:
         from . import emit as _emit      # SymPy is imported only when there is C to write
         # the header names the command, not this run's paths: regenerating elsewhere gives the
         # same bytes
-        command = "python -m codegen emit"
         try:
-            written = _emit.emit(args.equation, args.out, tuple(stale), command=command)
+            rendered = _emit.render(eq, out, tuple(stale), command="python -m codegen emit")
         except (FileNotFoundError, _emit.EquationFormatError) as exc:
-            print(f"codegen: {exc}", file=sys.stderr)
-            return 2
-        for p in written:
+            raise _UsageError(str(exc)) from None
+        with _sigint_deferred():
+            for p, text in rendered.items():
+                try:
+                    _emit.write({p: text})
+                except OSError as exc:
+                    raise _UsageError(f"cannot write {p}: {exc.strerror or exc}") from None
+                written.append(p)
+        for p in rendered:
             print(f"wrote {p}")
-        paths += written
+        paths += list(rendered)
     if args.build:
         from . import build as _build
         try:
             for p in paths:
                 print(f"built {_build.build(p.read_text())}")
         except (_build.CompilerNotFoundError, _build.BuildError) as exc:
-            print(f"codegen: {exc}", file=sys.stderr)
+            print(f"codegen: error: {exc}", file=sys.stderr)
             return 1
     return 0
+
+
+def main(argv=None):
+    written = []
+    try:
+        try:
+            args = _parser().parse_args(argv)
+        except SystemExit as exc:
+            return int(exc.code or 0)
+        return _run(args, written)
+    except _UsageError as exc:
+        written_note = f" ({len(written)} file(s) written before)" if written else ""
+        print(f"codegen: error: {exc}{written_note}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        if written:
+            names = ", ".join(str(p) for p in written)
+            print(f"codegen: interrupted after writing {names} (each whole)", file=sys.stderr)
+        else:
+            print("codegen: interrupted; nothing written", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -2,20 +2,23 @@
 
 The translation unit is codegen/dop853.c with the generated kernel spliced in at its KERNEL
 marker. The library lives at generated/lib/<sha256>.so, the hash taken over the full C text, the
-compiler command and flags, the compiler's version banner and the CPU model (the flags include
+exact compiler command line used (compiler path and every flag), the compiler's identity (its
+resolved path and the first line of ``--version``) and the CPU model (the flags include
 -march=native), so a library is rebuilt exactly when any of these changes and never otherwise.
 """
 from __future__ import annotations
 
 import os
 import platform
+import re
 import shlex
 import shutil
+import signal
 import subprocess
 import tempfile
 from pathlib import Path
 
-from derivation import artifacts
+import artifacts
 
 TEMPLATE = Path(__file__).resolve().parent / "dop853.c"
 MARKER = "/* @@KERNEL@@ -- the generated kernel is inserted here by codegen/build.py */"
@@ -31,6 +34,16 @@ LIB_DIR = artifacts.GENERATED / "lib"
 CFLAGS = ("-O3", "-march=native", "-std=c11", "-fPIC", "-shared", "-pthread",
           "-fno-fast-math", "-ffp-contract=fast", "-fno-tree-slp-vectorize", "-Wall",
           "-Wno-unused-function", "-Wno-unused-variable", "-Wno-unused-const-variable")
+LDLIBS = ("-lm",)
+
+#: Seconds a compilation may take (it takes about a second; a hung compiler or a full disk should
+#: not hang the caller) and seconds ``--version`` may take.
+COMPILE_TIMEOUT = 120.0
+VERSION_TIMEOUT = 10.0
+
+# where the source and the library go in the command line; the key is taken over the command line
+# with these placeholders, since the real paths are temporary
+_SRC, _OUT = "<source>", "<library>"
 
 
 class CompilerNotFoundError(RuntimeError):
@@ -38,17 +51,24 @@ class CompilerNotFoundError(RuntimeError):
 
 
 class BuildError(RuntimeError):
-    """The C compiler rejected the kernel; the message carries its stderr."""
+    """The C compiler failed, timed out or could not be run. The message is one line (with the
+    compiler's first error line); ``.stderr`` holds the compiler's whole diagnostic output."""
+
+    def __init__(self, message, stderr=""):
+        super().__init__(message)
+        self.stderr = stderr
 
 
 def compiler() -> list:
-    """The compiler command: $CC if set, else ``cc``; raises CompilerNotFoundError if absent."""
+    """The compiler command: $CC if set, else ``cc``, its program resolved to the path that runs
+    (so the command hashed is the command executed); raises CompilerNotFoundError if absent."""
     cmd = shlex.split(os.environ.get("CC", "cc")) or ["cc"]
-    if shutil.which(cmd[0]) is None:
+    path = shutil.which(cmd[0])
+    if path is None:
         raise CompilerNotFoundError(
             f"no C compiler found (looked for {cmd[0]!r} on PATH): the amplitude-equation kernel is "
             "compiled C. Install gcc or clang, or point $CC at a compiler.")
-    return cmd
+    return [os.path.abspath(path)] + cmd[1:]
 
 
 def translation_unit(kernel_c: str) -> str:
@@ -60,37 +80,120 @@ def translation_unit(kernel_c: str) -> str:
                             + "\n/* ---- generated kernel ends ---- */")
 
 
+_CPU = []
+
+
 def _cpu_model() -> str:
+    if not _CPU:
+        model = platform.processor() or platform.machine()
+        try:
+            for line in Path("/proc/cpuinfo").read_text().splitlines():
+                if line.startswith(("model name", "Hardware", "cpu model")):
+                    model = line.split(":", 1)[1].strip()
+                    break
+        except OSError:
+            pass
+        _CPU.append(model)
+    return _CPU[0]
+
+
+_IDENTITY: dict = {}
+
+
+def compiler_identity(cmd) -> tuple:
+    """(path, resolved path, first line of ``--version``) of the compiler ``cmd``.
+
+    Asked once per process and compiler binary (keyed by the binary's mtime and size, so an
+    upgraded compiler is asked again). Raises BuildError if ``--version`` hangs."""
+    real = os.path.realpath(cmd[0])
     try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith(("model name", "Hardware", "cpu model")):
-                return line.split(":", 1)[1].strip()
+        st = os.stat(real)
+        stamp = (st.st_mtime_ns, st.st_size)
     except OSError:
-        pass
-    return platform.processor() or platform.machine()
+        stamp = None
+    memo = (tuple(cmd), real, stamp)
+    if memo not in _IDENTITY:
+        try:
+            proc = subprocess.run(list(cmd) + ["--version"], capture_output=True, text=True,
+                                  timeout=VERSION_TIMEOUT, stdin=subprocess.DEVNULL)
+            lines = (proc.stdout or proc.stderr).strip().splitlines()
+            banner = lines[0].strip() if lines else f"(no --version output, exit {proc.returncode})"
+        except subprocess.TimeoutExpired:
+            raise BuildError(f"the C compiler {cmd[0]} did not answer `--version` within "
+                             f"{VERSION_TIMEOUT:g} s") from None
+        except OSError as exc:
+            raise BuildError(f"cannot run the C compiler {cmd[0]}: {exc.strerror or exc}") from None
+        _IDENTITY[memo] = (cmd[0], real, banner)
+    return _IDENTITY[memo]
 
 
-def _compiler_banner(cmd) -> str:
-    try:
-        return subprocess.run(cmd + ["--version"], capture_output=True, text=True,
-                              timeout=30).stdout.splitlines()[0]
-    except (OSError, subprocess.SubprocessError, IndexError):
-        return "?"
+def compile_command(cmd, cflags=CFLAGS, src=_SRC, out=_OUT) -> list:
+    """The compiler's argument vector (with placeholders for the paths unless given)."""
+    return list(cmd) + list(cflags) + [str(src), "-o", str(out)] + list(LDLIBS)
 
 
-def build_key(source: str, cmd=None) -> str:
-    """Cache key of a library: sha256 over source, command, flags, compiler banner, CPU model."""
+def build_key(source: str, cmd=None, cflags=None) -> str:
+    """Cache key of a library: sha256 over the source, the compiler command line actually used
+    (compiler path and every flag, paths as placeholders), the compiler's identity (resolved path,
+    ``--version`` banner) and the CPU model."""
     cmd = cmd or compiler()
-    parts = [source, " ".join(cmd), " ".join(CFLAGS), _compiler_banner(cmd), _cpu_model(),
+    cflags = CFLAGS if cflags is None else tuple(cflags)
+    path, real, banner = compiler_identity(cmd)
+    parts = [source, "\x1f".join(compile_command(cmd, cflags)), real, banner, _cpu_model(),
              platform.machine()]
     return artifacts.sha256_bytes("\0".join(parts).encode())
 
 
-def build(kernel_c: str, lib_dir=None) -> Path:
-    """Path of the compiled library for ``kernel_c``; compiles only if it is not cached yet."""
+def _first_error_line(stderr: str, tmp: str) -> str:
+    """The compiler's first error line (else its first line), without the temporary folder."""
+    lines = [ln.replace(tmp + os.sep, "").strip() for ln in stderr.splitlines() if ln.strip()]
+    for ln in lines:
+        if re.search(r"\b(error|fatal)\b", ln, re.IGNORECASE):
+            return ln
+    return lines[0] if lines else "(no message)"
+
+
+def _kill_group(proc):
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    proc.communicate()
+
+
+def _run_compiler(argv, timeout, tmp):
+    """Run the compiler in its own process group, so that a timeout or Ctrl-C stops the driver's
+    children (cc1, as, ld) as well, not only the driver."""
+    try:
+        proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+    except OSError as exc:
+        raise BuildError(f"cannot run the C compiler {argv[0]}: {exc.strerror or exc}") from None
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        _kill_group(proc)
+        raise BuildError(f"compiling the kernel timed out after {timeout:g} s ({argv[0]}); "
+                         "nothing was cached") from None
+    except BaseException:
+        _kill_group(proc)
+        raise
+    if proc.returncode != 0:
+        raise BuildError(f"compiling the kernel failed ({argv[0]} exit {proc.returncode}): "
+                         f"{_first_error_line(err, tmp)}", stderr=err)
+    return out, err
+
+
+def build(kernel_c: str, lib_dir=None, cflags=None, timeout=None) -> Path:
+    """Path of the compiled library for ``kernel_c``; compiles only if it is not cached yet.
+
+    ``cflags``: the compiler flags (default CFLAGS); ``timeout``: seconds the compiler may take
+    (default COMPILE_TIMEOUT). Raises CompilerNotFoundError or BuildError (one-line message)."""
     cmd = compiler()
+    cflags = CFLAGS if cflags is None else tuple(cflags)
+    timeout = COMPILE_TIMEOUT if timeout is None else float(timeout)
     source = translation_unit(kernel_c)
-    key = build_key(source, cmd)
+    key = build_key(source, cmd, cflags)
     lib_dir = Path(lib_dir) if lib_dir is not None else LIB_DIR
     target = lib_dir / f"{key}.so"
     if target.exists():
@@ -100,11 +203,9 @@ def build(kernel_c: str, lib_dir=None) -> Path:
         src = Path(tmp) / f"{key}.c"
         src.write_text(source)
         out = Path(tmp) / f"{key}.so"
-        proc = subprocess.run(cmd + list(CFLAGS) + [str(src), "-o", str(out), "-lm"],
-                              capture_output=True, text=True)
-        if proc.returncode != 0 or not out.exists():
-            raise BuildError(f"compiling the kernel failed ({' '.join(cmd)} exit "
-                             f"{proc.returncode}):\n{proc.stderr.strip()}")
+        _run_compiler(compile_command(cmd, cflags, src, out), timeout, tmp)
+        if not out.exists():
+            raise BuildError(f"compiling the kernel failed: {cmd[0]} exited 0 but wrote no library")
         # keep the exact source next to the library: what was compiled is inspectable
         os.replace(src, target.with_suffix(".c"))
         os.replace(out, target)  # atomic: concurrent builders race harmlessly

@@ -23,17 +23,17 @@ from __future__ import annotations
 
 import ast
 import hashlib
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
-from derivation import artifacts
+import artifacts
 
-from .sources import (SCENES, emitter_sha256, expression_sha256, header_hashes,  # noqa: F401
-                      kernel_path, default_equation)
+from .sources import (SCENES, EquationFormatError, emitter_sha256,  # noqa: F401
+                      expression_sha256, header_hashes, kernel_path, default_equation,
+                      read_equation_document)
 
 
 #: Parameter vector layout (docs/ARCHITECTURE.md, Kernel API): complex ones as (re, im) pairs.
@@ -44,10 +44,6 @@ NPAR = sum(2 if c else 1 for _, c in PARAMETER_LAYOUT)
 #: Names of the real state components in the generated C (Re/Im of A_x, A_y).
 STATE_NAMES = ("Ax_r", "Ax_i", "Ay_r", "Ay_i")
 
-
-
-class EquationFormatError(ValueError):
-    """The amplitude-equation JSON does not follow the documented format."""
 
 
 # ----------------------------------------------------------------------------------------------
@@ -120,28 +116,20 @@ class AmplitudeEquation:
 def load_equation(path=None) -> AmplitudeEquation:
     """Read and validate the amplitude-equation JSON (docs/ARCHITECTURE.md)."""
     path = Path(path) if path is not None else default_equation()
-    if not path.exists():
-        raise FileNotFoundError(
-            f"{path}: no amplitude equation; run `python -m derivation derive` (make derive) first")
+    doc = read_equation_document(path)     # layout: keys, types, names, schema
     raw = path.read_bytes()
-    try:
-        doc = json.loads(raw)
-    except json.JSONDecodeError as exc:
-        raise EquationFormatError(f"{path}: not JSON: {exc}") from None
-    for key in ("variables", "conjugates", "parameters", "rhs"):
-        if key not in doc:
-            raise EquationFormatError(f"{path}: missing key {key!r}")
-    if list(doc["variables"]) != ["A_x", "A_y"] or list(doc["conjugates"]) != ["Ac_x", "Ac_y"]:
-        raise EquationFormatError(f"{path}: expected variables A_x, A_y and conjugates Ac_x, Ac_y")
     expected = [n for n, _ in PARAMETER_LAYOUT]
-    if sorted(doc["parameters"]) != sorted(expected):
-        raise EquationFormatError(f"{path}: parameters {doc['parameters']} != {expected}")
-    cplx = doc.get("complex_parameters", [n for n, c in PARAMETER_LAYOUT if c])
-    if sorted(cplx) != sorted(n for n, c in PARAMETER_LAYOUT if c):
-        raise EquationFormatError(f"{path}: complex_parameters {cplx} do not match the layout")
-    if len(doc["rhs"]) != 2:
-        raise EquationFormatError(f"{path}: rhs must hold two srepr strings (dA_x/dt, dA_y/dt)")
-    rhs = tuple(parse_srepr(s) for s in doc["rhs"])
+    rhs = []
+    for k, text in enumerate(doc["rhs"]):
+        try:
+            rhs.append(parse_srepr(text))
+        except EquationFormatError as exc:
+            raise EquationFormatError(f"{path}: rhs[{k}]: {exc}") from None
+        except (TypeError, ValueError, AttributeError, RecursionError, sp.SympifyError) as exc:
+            # a whitelisted constructor called with the wrong arguments
+            raise EquationFormatError(f"{path}: rhs[{k}]: srepr: {type(exc).__name__}: "
+                                      f"{str(exc).splitlines()[0] if str(exc) else ''}") from None
+    rhs = tuple(rhs)
     names = {n: sp.Symbol(n) for n in ["A_x", "A_y", "Ac_x", "Ac_y"] + expected}
     allowed = set(names.values())
     for k, e in enumerate(rhs):
@@ -390,7 +378,7 @@ def _function(name, signature, comment, inputs, outputs, dim):
     repl, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), optimizations="basic")
     used = set().union(*[e.free_symbols for e in reduced], *[e.free_symbols for _, e in repl]) \
         if (reduced or repl) else set()
-    lines = [f"/* {comment} */", f"static {signature}", "{"]
+    lines = [f"/* {comment} */", f"static inline {signature}", "{"]
     for sym, src in inputs:
         if sym in used:
             lines.append(f"    const double {sym} = {src};")
@@ -430,8 +418,15 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
                shear_free='G = 0: the shear-free equation (no xi terms; xi_*, G are ignored)',
                planar='the invariant subspace A_y = 0 (2-dimensional)')[scene]}
  * State y = ({', '.join(STATE_NAMES[:dim])}); p = ({', '.join(map(str, system.params))}).
+ *
+ * Self-contained C99: every function is static inline and nothing is included, so a C program may
+ * #include this file and call any subset of the functions (clean under -Wall -Wextra -Werror).
  */"""
+    guard = f"SF_KERNEL_{scene.upper()}_C"
     defs = f"""
+#ifndef {guard}
+#define {guard}
+
 #define SF_SCENE "{scene}"
 #define SF_DIM {dim}
 #define SF_NPAR {NPAR}
@@ -439,7 +434,7 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
 #define SF_EXPRESSION_SHA256 "{eq.expression_sha256}"
 """
     rhs = _function(
-        "sf_rhs", "inline void sf_rhs(const double *restrict y, const double *restrict p, "
+        "sf_rhs", "void sf_rhs(const double *restrict y, const double *restrict p, "
         "double *restrict dy)",
         "eq. (amplitude shear): dy = f(y; p)",
         _inputs(system, "y"), [(f"dy[{k}]", e) for k, e in enumerate(system.rhs)], dim)
@@ -468,16 +463,28 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
         "eq. (amplitude steady): residual of A = e^(i nu t) Abar (zero on a quasi-steady state)",
         _inputs(system, "abar") + nu_in, [(f"r[{k}]", e) for k, e in enumerate(system.steady)],
         dim)
-    return "\n".join([header, defs, rhs, "", jac, "", lin, "", steady, ""])
+    return "\n".join([header, defs, rhs, "", jac, "", lin, "", steady, "",
+                      f"#endif /* {guard} */", ""])
+
+
+def render(equation=None, out_dir=None, scenes=SCENES, command="python -m codegen emit") -> dict:
+    """{path: C text} of ``kernel_<scene>.c`` for each scene, in memory (nothing written)."""
+    eq = load_equation(equation)
+    return {kernel_path(scene, out_dir): emit_scene(eq, scene, command=command)
+            for scene in scenes}
+
+
+def write(rendered: dict) -> list:
+    """Write what :func:`render` made, each file atomically (a concurrent reader or writer sees
+    the old or the new file whole, never a mix); files whose bytes are unchanged are left alone."""
+    for path, text in rendered.items():
+        artifacts.write_if_changed(path, text)
+    return list(rendered)
 
 
 def emit(equation=None, out_dir=None, scenes=SCENES, command="python -m codegen emit") -> list:
-    """Write ``kernel_<scene>.c`` for each scene (atomically); return the paths written."""
-    eq = load_equation(equation)
-    paths = []
-    for scene in scenes:
-        text = emit_scene(eq, scene, command=command)
-        path = kernel_path(scene, out_dir)
-        artifacts.atomic_write_text(path, text)
-        paths.append(path)
-    return paths
+    """Write ``kernel_<scene>.c`` for each scene (atomically); return the paths written.
+
+    Every scene is emitted before the first file is written, so an equation that fails for one
+    scene (e.g. a planar subspace that is not invariant) writes nothing."""
+    return write(render(equation, out_dir, scenes, command))

@@ -18,12 +18,15 @@ beta_r, beta_i, gamma_r, gamma_i, xi_par_r, xi_par_i, xi_perp_r, xi_perp_i, dF, 
 from __future__ import annotations
 
 import ctypes
+import hashlib
+import sys
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+import artifacts
 
 from . import build as _build
 from . import sources as _src
@@ -103,46 +106,73 @@ class Batch:
 
 
 _SOURCE_CACHE: dict = {}
+_NOTED: set = set()
 
 
 def kernel_source(scene: str, equation=None) -> str:
-    """C source of ``scene``'s kernel.
+    """C source of ``scene``'s kernel; never writes a tracked file.
 
-    Default (``equation=None``): generated/kernel_<scene>.c, regenerated from
-    generated/amplitude_equation.json when its recorded hashes (of the equation's expressions and
-    of the emitter) are stale or it is missing. With an explicit ``equation`` path the C is emitted
-    in memory.
+    Default (``equation=None``): generated/kernel_<scene>.c if it was emitted from
+    generated/amplitude_equation.json by this emitter (the hashes in its header). If it is stale
+    or missing, the C is emitted into the git-ignored generated/cache/codegen/ instead (reused by
+    later loads) with a one-line note on stderr: only ``python -m codegen emit`` (``make derive``)
+    writes generated/. With an explicit ``equation`` path the C is emitted from that file, cached
+    the same way. Without any equation file the committed generated/kernel_<scene>.c is used.
     """
     if scene not in _src.SCENES:
         raise ValueError(f"unknown scene {scene!r}; expected one of {_src.SCENES}")
     eq_path = Path(equation) if equation is not None else _src.default_equation()
+    c_path = _src.kernel_path(scene)
     if not eq_path.exists():
-        c_path = _src.kernel_path(scene)
         if equation is None and c_path.exists():
             return c_path.read_text()
         raise FileNotFoundError(
-            f"{eq_path}: no amplitude equation to build the kernel from; run "
-            "`python -m derivation derive` (make derive) first")
-    expr_sha = _src.expression_sha256(eq_path)
-    key = (expr_sha, scene, str(eq_path.resolve()) if equation is not None else None)
+            f"{eq_path}: no amplitude equation to build the kernel from; run `make derive` "
+            "(python -m derivation derive) first")
+    doc = _src.read_equation_document(eq_path)
+    expr_sha = _src.document_expression_sha256(doc)
+    key = (expr_sha, scene, str(eq_path.resolve()))
     if key in _SOURCE_CACHE:
         return _SOURCE_CACHE[key]
-    if equation is None:
-        c_path = _src.kernel_path(scene)
-        if c_path.exists():
-            text = c_path.read_text()
-            h = _src.header_hashes(text)
-            if h.get("expression") == expr_sha and h.get("emitter") == _src.emitter_sha256():
-                _SOURCE_CACHE[key] = text
-                return text
-        from . import emit as _emit     # SymPy is imported only when there is C to write
-        _emit.emit(scenes=[scene])
-        text = c_path.read_text()
-    else:
-        from . import emit as _emit
-        text = _emit.emit_scene(_emit.load_equation(eq_path), scene)
+    is_default = eq_path.resolve() == _src.default_equation().resolve()
+    text = None
+    if is_default and c_path.is_file():
+        committed = c_path.read_text()
+        if _src.c_is_from(committed, expr_sha):
+            text = committed
+    if text is None:
+        text, where = _emit_to_cache(scene, eq_path, doc, expr_sha)
+        if is_default and key not in _NOTED:
+            _NOTED.add(key)
+            state = (f"is stale (not emitted from {eq_path.name} by this emitter)"
+                     if c_path.exists() else "is missing")
+            print(f"codegen: note: generated/{c_path.name} {state}; using {where}; run "
+                  "`make derive` to update generated/", file=sys.stderr)
     _SOURCE_CACHE[key] = text
     return text
+
+
+def _emit_to_cache(scene, eq_path, doc, expr_sha):
+    """(C text, where it lives): emitted from ``eq_path`` into generated/cache/codegen/, or read
+    from there if an earlier load emitted it. The file name keys every input of the emitted text
+    (scene, expression, emitter, the header's file name and declared hash)."""
+    parts = [scene, expr_sha, _src.emitter_sha256(), eq_path.name, str(doc.get("sha256", ""))]
+    h = hashlib.sha256("\0".join(parts).encode()).hexdigest()[:24]
+    cached = _src.cache_dir() / f"kernel_{scene}-{h}.c"
+    try:
+        text = cached.read_text()
+        if _src.c_is_from(text, expr_sha):
+            return text, str(cached)
+    except OSError:
+        pass
+    from . import emit as _emit     # SymPy is imported only when there is C to write
+    text = _emit.emit_scene(_emit.load_equation(eq_path), scene)
+    try:
+        artifacts.atomic_write_text(cached, text)
+    except OSError:
+        # a read-only checkout still works: the C is used from memory
+        return text, "C emitted in memory (cache not writable)"
+    return text, str(cached)
 
 
 def _f64(a, name):

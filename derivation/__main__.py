@@ -1,13 +1,63 @@
-"""``python -m derivation {derive,coefficients,all}`` (see derivation/cli.py)."""
+"""``python -m derivation derive [--shear-free] [--out DIR] [--force]``: the symbolic stage.
+
+The old spellings of the numerics stage's commands are kept as aliases: ``python -m derivation
+coefficients|drag-table ...`` re-executes ``python -m numerics ...`` (a new process, so the
+symbolic stage imports nothing of a later stage), and ``python -m derivation all ...`` runs
+``derive`` and then ``python -m numerics coefficients ...`` with the same options.
+"""
 import os
 import sys
 
-# The threshold's double-precision starting scan solves many small (64x64) eigenproblems; a
-# multi-threaded BLAS only adds contention there (measured 0.9-2.6 s vs 0.25-0.4 s single-threaded
-# on the 2-core machine under load).  Set before numpy is first imported; the user's value wins.
-for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
+NUMERICS_COMMANDS = ("coefficients", "drag-table")
 
-from .cli import main  # noqa: E402
 
-sys.exit(main())
+def _exec_numerics(argv):
+    os.execv(sys.executable, [sys.executable, "-m", "numerics", *argv])
+
+
+def main(argv):
+    if argv and argv[0] in NUMERICS_COMMANDS:
+        _exec_numerics(argv)
+    if argv and argv[0] == "all":
+        from .derive import main as derive_main
+        rest = argv[1:]
+        if any(a in ("-h", "--help") for a in rest):
+            _exec_numerics(["coefficients", *rest])
+        derive_args = [a for a in rest if a == "--shear-free"]
+        out = _option(rest, "--out")
+        if out is not None:
+            derive_args += ["--out", out]
+        rc = derive_main(derive_args)
+        if rc:
+            return rc
+        if out is not None and _option(rest, "--integrands") is None:
+            rest = [*rest, "--integrands", os.path.join(out, "integrands.json")]
+        _exec_numerics(["coefficients", *rest])
+    if argv and argv[0] != "derive" and not argv[0].startswith("-"):
+        print(f"derivation: error: unknown command {argv[0]!r} (known: derive; aliases: "
+              f"{', '.join(NUMERICS_COMMANDS)}, all)", file=sys.stderr)
+        return 2
+    if not argv:
+        print("derivation: error: a command is required: derive (aliases: "
+              f"{', '.join(NUMERICS_COMMANDS)}, all)", file=sys.stderr)
+        return 2
+    from .derive import main as derive_main
+    return derive_main(argv[1:] if argv[0] == "derive" else argv)
+
+
+def _option(argv, name):
+    """Value of ``--name VALUE`` or ``--name=VALUE`` in argv, or None."""
+    for i, a in enumerate(argv):
+        if a == name and i + 1 < len(argv):
+            return argv[i + 1]
+        if a.startswith(name + "="):
+            return a.split("=", 1)[1]
+    return None
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except KeyboardInterrupt:
+        print("interrupted; nothing written", file=sys.stderr)
+        sys.exit(130)

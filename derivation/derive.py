@@ -11,10 +11,11 @@ work is done), ``integrands_shear_free.json``, ``amplitude_equation_shear_free.j
 ``derivation_shear_free.tex``, so the full outputs are not overwritten.
 
 Caching: the key is the sha256 of the derivation's source files and the options; it is stored
-in each JSON output as ``inputs_sha256`` (and in the first line of the .tex). If all outputs
-carry the current key, nothing is recomputed: this path imports no SymPy.
-Progress lines with timings go to stderr. Outputs are deterministic apart from the
-``provenance`` blocks.
+in each JSON output as ``inputs_sha256`` (and in the first line of the .tex), and the outputs
+are kept in the local cache ``<out>/cache/derivation/<key>/``.  If that cache holds them,
+nothing is recomputed (this path imports no SymPy) and outputs are rewritten only if their bytes
+differ.  Progress lines with timings go to stderr; the outputs carry no run times or dates, so a
+rerun reproduces them byte for byte.
 """
 from __future__ import annotations
 
@@ -24,7 +25,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import artifacts
+import artifacts
 
 HERE = Path(__file__).resolve().parent
 #: sources whose text determines the derivation's outputs (the code part of the cache key)
@@ -75,17 +76,10 @@ def _tex_header(key):
     return f"% inputs_sha256: {key}\n"
 
 
-def cached(paths: dict, key: str) -> bool:
-    """True if every output exists and records ``key``."""
-    for name in ("integrands", "amplitude"):
-        doc = artifacts.read_json(paths[name]) if paths[name].exists() else None
-        if not isinstance(doc, dict) or doc.get("inputs_sha256") != key:
-            return False
-    tex = paths["tex"]
-    if not tex.exists():
-        return False
-    with open(tex, encoding="utf-8") as f:
-        return f.readline() == _tex_header(key)
+def cached(out_dir, key: str, shear: bool) -> bool:
+    """True if the local cache of ``out_dir`` holds every output of the derivation ``key``."""
+    store = cache_folder(out_dir, key)
+    return all((store / p.name).exists() for p in output_paths(out_dir, shear).values())
 
 
 class _Progress:
@@ -113,26 +107,44 @@ class _Progress:
         return _Stage()
 
 
+def cache_folder(out_dir, key) -> Path:
+    """Where a derivation with inputs ``key`` keeps its outputs (the local, git-ignored cache)."""
+    return Path(out_dir) / "cache" / "derivation" / key[:24]
+
+
 def run(shear: bool = True, out_dir=None, force: bool = False, stream=None) -> dict:
-    """Run (or find cached) the derivation; returns {"cached": bool, "paths", "key", "times"}."""
+    """Run (or restore from the local cache) the derivation; {"cached", "paths", "key", "times"}.
+
+    The cache is the local ``<out>/cache/derivation/<key>/`` folder, not the outputs themselves:
+    a fresh clone (committed outputs, no cache) really derives, and then finds that it
+    reproduced the committed files.  Outputs are rewritten only where their bytes change.
+    """
     stream = sys.stderr if stream is None else stream
     out_dir = Path(out_dir) if out_dir is not None else artifacts.GENERATED
     paths = output_paths(out_dir, shear)
     key = inputs_key(shear)
-    if not force and cached(paths, key):
-        print(f"derive: outputs in {out_dir} are current (inputs sha256 {key[:12]}); cached, nothing recomputed",
+    store = cache_folder(out_dir, key)
+    stored = {name: store / p.name for name, p in paths.items()}
+    if not force and cached(out_dir, key, shear):
+        changed = [str(paths[n]) for n in paths
+                   if artifacts.write_if_changed(paths[n], stored[n].read_bytes())]
+        note = f"restored {', '.join(changed)}" if changed else "outputs unchanged"
+        print(f"derive: cached (inputs sha256 {key[:12]}); nothing recomputed; {note}",
               file=stream, flush=True)
         return {"cached": True, "paths": paths, "key": key, "times": {}}
     prog = _Progress(stream)
     record = _derive(shear, prog)
     with prog.stage("write outputs"):
-        docs = _documents(record, shear, key, prog)
-        artifacts.atomic_write_json(paths["integrands"], docs["integrands"])
-        artifacts.atomic_write_json(paths["amplitude"], docs["amplitude"])
-        artifacts.atomic_write_text(paths["tex"], _tex_header(key) + docs["tex"])
+        docs = _documents(record, shear, key)
+        data = {"integrands": artifacts.json_bytes(docs["integrands"]),
+                "amplitude": artifacts.json_bytes(docs["amplitude"]),
+                "tex": (_tex_header(key) + docs["tex"]).encode("utf-8")}
+        for name, blob in data.items():
+            artifacts.write_if_changed(stored[name], blob)
+        changed = [str(paths[n]) for n, blob in data.items() if artifacts.write_if_changed(paths[n], blob)]
     total = time.perf_counter() - prog.t0
-    print(f"derive: wrote {', '.join(str(p) for p in paths.values())} in {total:.2f} s total",
-          file=stream, flush=True)
+    what = f"wrote {', '.join(changed)}" if changed else f"reproduced {', '.join(str(p) for p in paths.values())} byte for byte"
+    print(f"derive: {what} ({total:.2f} s total)", file=stream, flush=True)
     return {"cached": False, "paths": paths, "key": key, "times": prog.times}
 
 
@@ -164,16 +176,17 @@ def _derive(shear, prog) -> dict:
             "secularity": sc, "amplitude": res}
 
 
-def _provenance(prog):
+def _provenance():
+    # no run times or dates: a rerun must reproduce the committed bytes (timings go to stderr)
     import sympy
-    return {"generator": "python -m derivation derive", "stage_seconds": dict(prog.times),
+    return {"generator": "python -m derivation derive",
             "versions": {"python": platform.python_version(), "sympy": sympy.__version__}}
 
 
-def _documents(record, shear, key, prog) -> dict:
+def _documents(record, shear, key) -> dict:
     from . import amplitude, integrands, latex
     res = record["amplitude"]
-    prov = _provenance(prog)
+    prov = _provenance()
     integ = integrands.integrands_document(res.numbers, shear=shear, drag="c", inputs_sha256=key,
                                            provenance=prov)
     amp = amplitude.amplitude_document(res, inputs_sha256=key, provenance=prov)

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
-from mpmath import iv, mp
+from mpmath import mp
+from mpmath.ctx_iv import MPIntervalContext
 
 from .coefficients import COMPLEX_NAMES, Coefficients
 
@@ -32,7 +33,7 @@ def _sqrt(x):
     if isinstance(x, mp.mpf):
         return mp.sqrt(x)
     if type(x).__name__ == "ivmpf":
-        return iv.sqrt(x)
+        return x.ctx.sqrt(x)          # the interval's own context (see interval_context)
     with np.errstate(invalid="ignore"):   # NaN below a threshold: the state does not exist
         return np.sqrt(x)
 
@@ -53,10 +54,24 @@ def mp_set(coeffs: Coefficients):
     return SimpleNamespace(**{n: coeffs.values[n].mpc() for n in COMPLEX_NAMES})
 
 
-def interval_set(coeffs: Coefficients):
-    """The coefficients as pairs of mpmath intervals covering their verification error."""
+def interval_context(dps):
+    """A private mpmath interval context at ``dps`` digits.
+
+    mpmath's shared ``iv`` context has no ``workdps()``; setting its precision would change it
+    for every other user, so interval work here runs in a context of its own.
+    """
+    ctx = MPIntervalContext()
+    ctx.dps = dps
+    return ctx
+
+
+def interval_set(coeffs: Coefficients, ctx=None):
+    """The coefficients as pairs of intervals (of context ``ctx``, default a private context 20
+    digits beyond the coefficients') covering their verification error."""
     coeffs.require_shear()
-    return SimpleNamespace(**{n: _Z(*coeffs.values[n].interval()) for n in COMPLEX_NAMES})
+    if ctx is None:
+        ctx = interval_context(max(coeffs.values[n].digits for n in COMPLEX_NAMES) + 20)
+    return SimpleNamespace(**{n: _Z(*coeffs.values[n].interval(ctx)) for n in COMPLEX_NAMES})
 
 
 # ---------------------------------------------------------------------------------------------
@@ -203,11 +218,12 @@ class Verified:
 
 def _verified(x) -> Verified:
     """Midpoint, radius and verified significant digits of an mpmath interval."""
-    with mp.workdps(iv.dps):
+    dps = x.ctx.dps
+    with mp.workdps(dps):
         lo, hi = mp.mpf(x.a), mp.mpf(x.b)
         mid, rad = (lo + hi) / 2, (hi - lo) / 2
         if rad == 0:
-            d = iv.dps
+            d = dps
         elif mid == 0:
             d = 0
         else:
@@ -223,13 +239,7 @@ def verified_thresholds(coeffs: Coefficients) -> dict:
     coefficients' digits support (about the smallest of the coefficients' digits).
     """
     coeffs.require_shear()
-    dps = max(coeffs.values[n].digits for n in COMPLEX_NAMES) + 20
-    old = iv.prec
-    try:
-        iv.dps = dps
-        c = interval_set(coeffs)
-        out = {"dF_par": dF_par(c), "dF_perp": dF_perp(c), "dF_W": dF_W(c)}
-        out["dF_W_minus_dF_par"] = out["dF_W"] - out["dF_par"]
-        return {k: _verified(v) for k, v in out.items()}
-    finally:
-        iv.prec = old   # mpmath's interval context has no workdps(): restore by hand
+    c = interval_set(coeffs, interval_context(max(coeffs.values[n].digits for n in COMPLEX_NAMES) + 20))
+    out = {"dF_par": dF_par(c), "dF_perp": dF_perp(c), "dF_W": dF_W(c)}
+    out["dF_W_minus_dF_par"] = out["dF_W"] - out["dF_par"]
+    return {k: _verified(v) for k, v in out.items()}

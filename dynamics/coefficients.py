@@ -3,7 +3,7 @@
 This is how dynamics sees the numerics stage's results: the coefficients of eq. (amplitude shear)
 (alpha, beta, gamma, xi_par, xi_perp), the threshold (Fc, omega), and, when present, the
 double-precision mode data ("modes") used to draw filament shapes.  (Besides this file, only the
-documented public function derivation.deflection.ell is used, for Fig. 2's profiles at F != Fc.)  Values are kept
+documented public function numerics.deflection.ell is used, for Fig. 2's profiles at F != Fc.)  Values are kept
 both as complex doubles (for the dynamics) and as the verified decimal strings (for closed forms
 evaluated in mpmath with the digits actually verified).
 
@@ -56,12 +56,12 @@ class Value:
             e = int(mp.floor(mp.log10(abs(z))))
             return mp.mpf(10) ** (e - self.digits + 1)
 
-    def interval(self):
-        """(re, im) as mpmath interval numbers (at the interval context's current precision)."""
+    def interval(self, ctx=iv):
+        """(re, im) as interval numbers of the mpmath interval context ``ctx`` (at its precision)."""
         r = self.radius()
         with mp.workdps(self.digits + 20):
             re, im = mp.mpf(self.re), mp.mpf(self.im)
-            return (iv.mpf([re - r, re + r]), iv.mpf([im - r, im + r]))
+            return (ctx.mpf([re - r, re + r]), ctx.mpf([im - r, im + r]))
 
 
 @dataclass(frozen=True)

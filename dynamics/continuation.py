@@ -20,7 +20,7 @@ import numpy as np
 
 from . import closed_forms as cf
 from . import ellipse
-from . import states as st
+from . import equations as st
 
 
 @dataclass

@@ -10,6 +10,14 @@ classified by phase-independent invariants of the tip ellipse (Section 3.3):
   A . A = 0    (a circle)          circular whirling
   otherwise                        elliptical whirling
   sign of Im(A x A^*)_z            clockwise / counter-clockwise (seen from above the wall)
+
+A run's verdict (:func:`run`) never rests on the trajectory's end point alone: near a switch of
+the attractor the slowest rate tends to zero, so a residual test passes while the state still
+drifts.  The end point is refined by Newton's method on eq. (amplitude steady); the verdict is
+the class of the *refined* state, given only if that state is stable (every growth rate of the
+4x4 linearisation, eq. linearised about quasisteady, other than the symmetry modes has negative
+real part) and the run has come within ``tol`` of it.  The time budget grows like 1/|slowest
+rate| of the nearby state, up to a cap beyond which the verdict is "undetermined".
 """
 from __future__ import annotations
 
@@ -18,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import ellipse
-from . import states as st
+from . import equations as st
 
 
 def default_kernel(scene="full"):
@@ -65,7 +73,9 @@ def scales(c, dF, G):
 
 
 def classify(A, dF, G, c, tol=1e-6, shape_tol=1e-4):
-    """Name the state A reached by a run at (dF, G); ``converged`` if it is quasi-steady to ``tol``."""
+    """Name the state A by its shape (:func:`shape_name`); ``converged`` if it is quasi-steady to
+    ``tol`` (residual |dA/dt - i nu A| / (r0 |A|)).  A test of the point A alone: a run's verdict
+    comes from :func:`judge`, which also refines A and checks its stability."""
     A = np.asarray(A, dtype=complex)
     r0, a0 = scales(c, dF, G)
     n = float(np.sqrt(ellipse.norm2(A)))
@@ -74,49 +84,241 @@ def classify(A, dF, G, c, tol=1e-6, shape_tol=1e-4):
     r = st.rhs(A, dF, G, c)
     nu = float(np.imag(np.vdot(A, r)) / n ** 2)
     res = float(np.linalg.norm(r - 1j * nu * A) / (r0 * n))
-    conv = res <= tol
-    cross = abs(ellipse.cross_z(A)) / n ** 2
-    if cross <= shape_tol:
+    return Attractor(shape_name(A, shape_tol), A, nu, res, res <= tol)
+
+
+# ---------------------------------------------------------------------------------------------
+# the verdict of a run: the refined state, its stability, the time budget
+# ---------------------------------------------------------------------------------------------
+UNDETERMINED = "undetermined"
+
+#: first time budget and cap of a run, in units of the rate scale 1/r0 (:func:`scales`): the
+#: budget grows from BASE_T to the time the nearby state's slowest rate needs, up to CAP_T
+BASE_T, CAP_T, CHUNK_T = 5000.0, 2.0e6, 50.0
+#: a budget of BUDGET_E e-foldings of the slowest rate (the approach from O(1) to tol ~ 1e-6 takes
+#: about 14; the rest is margin for the transient before the state is near)
+BUDGET_E = 40.0
+
+
+@dataclass
+class Verdict:
+    """What a run settled on.
+
+    ``name``: the class of the refined state (or "undetermined"); ``converged``: the verdict is
+    decided (the refined state is stable and the run is within ``tol`` of it); ``state``: the
+    refined state (:class:`dynamics.states.State`-like: A, nu, its growth rates) or None;
+    ``A``, ``nu``: the refined state's (the run's end point if there is none); ``A_end``: the
+    run's end point; ``distance``: |A_end - e^(i theta) A| / |A| minimised over the phase theta
+    (|A_end| / a0 for steady deflection); ``rates``: growth rates sigma (e^(sigma t)) of the
+    refined state without its symmetry (Goldstone) modes; ``margin``: their largest real part;
+    ``t``, ``t_budget``, ``t_cap``: elapsed time, the budget reached, its cap; ``plane``: the
+    invariant plane the run is confined to ("A_y = 0", "A_x = 0") or None; ``reason``: a sentence.
+    """
+    name: str
+    converged: bool
+    A: np.ndarray
+    nu: float
+    A_end: np.ndarray
+    distance: float
+    rates: np.ndarray
+    margin: float
+    t: float
+    t_budget: float
+    t_cap: float
+    plane: str | None
+    reason: str
+    state: object = None
+
+
+def invariant_plane(A0):
+    """The plane A_y = 0 or A_x = 0 in which a run from A0 stays for ever (eq. amplitude shear
+    maps each into itself: every term of dA_y/dt carries A_y or A_y^*), or None."""
+    A0 = np.asarray(A0, dtype=complex)
+    if A0[1] == 0 and A0[0] != 0:
+        return "A_y = 0"
+    if A0[0] == 0 and A0[1] != 0:
+        return "A_x = 0"
+    return None
+
+
+def symmetry_vectors(A, G):
+    """Real generators of the neutral directions at a state A: the phase shift i A (Goldstone,
+    always) and, without shear (G = 0), the rotation about e_z, (A_x, A_y) -> (-A_y, A_x)."""
+    A = np.asarray(A, dtype=complex)
+    vs = [st.goldstone_vector(A)]
+    if G == 0:
+        vs.append(st.to_real(np.array([-A[1], A[0]])))
+    return [v for v in vs if np.linalg.norm(v) > 0]
+
+
+def growth_rates(A, nu, dF, G, c, plane=None):
+    """Growth rates sigma (perturbations ~ e^(sigma t)) of the state (A, nu): eigenvalues of the
+    4x4 linearisation (eq. linearised about quasisteady), or of its block for the invariant
+    ``plane``, with the symmetry modes (:func:`symmetry_vectors`) removed; largest real part first.
+
+    A symmetry mode is removed by eigenvector overlap, never by the size of its eigenvalue: near a
+    switch of the attractor a genuine rate is close to zero too.
+    """
+    A = np.asarray(A, dtype=complex)
+    L = st.linearisation(A, nu, dF, G, c)
+    keep = {None: slice(0, 4), "A_y = 0": slice(0, 2), "A_x = 0": slice(2, 4)}[plane]
+    L = L[keep, keep]
+    ev, V = np.linalg.eig(L)
+    basis = []
+    for g in symmetry_vectors(A, G):
+        g = g[keep]
+        for b in basis:                      # only independent symmetry directions count
+            g = g - (b @ g) * b
+        if np.linalg.norm(g) <= 1e-8 * max(np.linalg.norm(A), 1e-300):
+            continue
+        basis.append(g / np.linalg.norm(g))
+    drop = []
+    for b in basis:
+        overlap = np.abs(V.conj().T @ b) / np.linalg.norm(V, axis=0)
+        overlap[drop] = -1
+        drop.append(int(np.argmax(overlap)))
+    rest = np.delete(ev, drop)
+    return rest[np.lexsort((-rest.imag, -rest.real))], float(np.linalg.norm(L, 2))
+
+
+def _aligned_distance(A_end, A):
+    """min over theta of |A_end - e^(i theta) A| / |A| (the phase of a quasi-steady state is free)."""
+    A = np.asarray(A, dtype=complex)
+    z = np.vdot(A, A_end)
+    phase = z / abs(z) if z != 0 else 1.0
+    return float(np.linalg.norm(A_end - phase * A) / np.linalg.norm(A)), A * phase
+
+
+def nearby_state(A_end, dF, G, c, plane=None):
+    """The quasi-steady state next to a run's end point, by Newton's method on eq. (amplitude
+    steady) started from it (nu from the Rayleigh quotient Im(A^* . dA/dt) / |A|^2).
+
+    Returns (name, A, nu, distance) with A phase-aligned to A_end; steady deflection (A = 0,
+    distance |A_end| / a0) when Newton fails or finds nothing closer."""
+    A_end = np.asarray(A_end, dtype=complex)
+    _, a0 = scales(c, dF, G)
+    zero = ("steady deflection", np.zeros(2, complex), 0.0, float(np.linalg.norm(A_end)) / a0)
+    n = float(np.linalg.norm(A_end))
+    if n == 0:
+        return zero
+    nu0 = float(np.imag(np.vdot(A_end, st.rhs(A_end, dF, G, c))) / n ** 2)
+    try:
+        A, nu = st.solve(A_end, nu0, dF, G, c)
+    except (st.NoConvergence, np.linalg.LinAlgError):
+        return zero
+    if not (np.all(np.isfinite(A)) and np.isfinite(nu)) or np.linalg.norm(A) <= 1e-8 * a0:
+        return zero
+    d, A = _aligned_distance(A_end, A)
+    if d >= zero[3]:
+        return zero
+    return shape_name(A), A, float(nu), d
+
+
+def shape_name(A, shape_tol=1e-4):
+    """Class of a nonzero state A from the invariants of its tip ellipse (Section 3.3)."""
+    A = np.asarray(A, dtype=complex)
+    n = float(np.sqrt(ellipse.norm2(A)))
+    if abs(ellipse.cross_z(A)) / n ** 2 <= shape_tol:
         if abs(A[1]) <= shape_tol * n:
-            name = "longitudinal beating"
-        elif abs(A[0]) <= shape_tol * n:
-            name = "transverse beating"
-        else:
-            name = "beating"
-        return Attractor(name, A, nu, res, conv)
+            return "longitudinal beating"
+        if abs(A[0]) <= shape_tol * n:
+            return "transverse beating"
+        return "beating"
     turn = "clockwise" if ellipse.direction(A) < 0 else "counter-clockwise"
     shape = "circular" if abs(ellipse.dot(A)) / n ** 2 <= shape_tol else "elliptical"
-    return Attractor(f"{turn} {shape} whirling", A, nu, res, conv)
+    return f"{turn} {shape} whirling"
 
 
-# ---------------------------------------------------------------------------------------------
-# runs
-# ---------------------------------------------------------------------------------------------
+def judge(A_end, dF, G, c, *, plane=None, tol=1e-6):
+    """Verdict on a run's end point A_end (no further integration): (name, A, nu, distance,
+    rates, margin, decided, sign_tol).
+
+    Decided when the nearby state (:func:`nearby_state`) is stable -- its largest non-symmetry
+    growth rate is negative beyond the rounding of the eigenvalues (1e-9 ||L||) -- and A_end lies
+    within ``tol`` of it and inside the region where the linearisation governs: the cubic terms,
+    about 3 (|alpha| + |beta|) |A|^2 d relative, stay below a tenth of the decay rate."""
+    name, A, nu, d = nearby_state(A_end, dF, G, c, plane)
+    rates, norm = growth_rates(A, nu, dF, G, c, plane)
+    margin = float(np.max(rates.real)) if rates.size else -np.inf
+    sign_tol = 1e-9 * max(norm, 1e-300)
+    cubic = 3 * (abs(complex(c.alpha)) + abs(complex(c.beta)))
+    size2 = float(ellipse.norm2(A_end if name == "steady deflection" else A))
+    inside = cubic * size2 * max(d, tol if name != "steady deflection" else 1.0) <= 0.1 * abs(margin)
+    decided = margin < -sign_tol and d <= tol and inside
+    return name, A, nu, d, rates, margin, decided, sign_tol
+
+
+def _budget(t, rates, d, tol, r0, budget, cap):
+    """Budget after time t: BUDGET_E e-foldings (plus ln(d/tol)) of the slowest rate of the nearby
+    state, never less than before, never more than the cap."""
+    slow = float(np.min(np.abs(rates.real))) if rates.size else 0.0
+    if not slow > 0:
+        return cap
+    need = t + (BUDGET_E + np.log(max(d / tol, 1.0))) / slow
+    return min(cap, max(budget, need))
+
+
 def run(c, A0, dF, G, *, kernel=None, t_chunk=None, t_max=None, rtol=1e-10, atol=1e-14,
         tol=1e-6):
-    """Integrate from A0 at (dF, G) until the state is quasi-steady (or ``t_max``); classify it.
+    """Integrate from A0 at (dF, G) until a verdict (:func:`judge`) is decided or the time budget
+    runs out; returns (:class:`Verdict`, elapsed time).
 
-    Time is measured in units of the slow rate scale 1/r0 (:func:`scales`): by default chunks of
-    50/r0 up to 5000/r0.  Returns (:class:`Attractor`, elapsed time).
+    Time is measured in units of 1/r0 (:func:`scales`): chunks of CHUNK_T/r0 growing with the
+    elapsed time, a budget starting at BASE_T/r0 and grown by :func:`_budget` to what the nearby
+    state's slowest rate needs, capped at ``t_max`` (default CAP_T/r0).  A run that runs out of
+    budget, blows up or fails says "undetermined".
     """
     kernel = default_kernel() if kernel is None else kernel
     r0, a0 = scales(c, dF, G)
-    t_chunk = 50.0 / r0 if t_chunk is None else t_chunk
-    t_max = 5000.0 / r0 if t_max is None else t_max
+    A0 = np.asarray(A0, dtype=complex)
+    plane = invariant_plane(A0)
+    chunk0 = CHUNK_T / r0 if t_chunk is None else t_chunk
+    cap = CAP_T / r0 if t_max is None else t_max
+    budget = min(BASE_T / r0, cap)
     p = c.params(dF, G)
-    y = st.to_real(np.asarray(A0, dtype=complex))
+    y = st.to_real(A0)
     t = 0.0
     while True:
-        y = _final(kernel.integrate(y, t_chunk, p, rtol, atol * a0))
-        t += t_chunk
-        att = classify(st.to_complex(y), dF, G, c, tol=tol)
-        if att.converged or t >= t_max:
-            return att, t
+        dt = min(max(chunk0, 0.25 * t), max(budget - t, chunk0))
+        tr = kernel.integrate(y, dt, p, rtol, atol * a0, t_eval=[dt], blowup=1e4 * a0,
+                              max_steps=10 ** 9, raise_on_error=False)
+        if tr.status < 0 or tr.status == 2 or not np.all(np.isfinite(tr.y_final)):
+            what = "blew up" if tr.status == 2 else f"failed ({tr.message})"
+            A = st.to_complex(tr.y_final) if np.all(np.isfinite(tr.y_final)) else np.full(2, np.nan)
+            return Verdict(UNDETERMINED, False, A, np.nan, A, np.nan, np.zeros(0), np.nan,
+                           t + tr.t_final, budget, cap, plane, f"the integration {what}"), t
+        y = np.asarray(tr.y_final, dtype=float)
+        t += dt
+        A_end = st.to_complex(y)
+        name, A, nu, d, rates, margin, decided, sign_tol = judge(A_end, dF, G, c, plane=plane,
+                                                                 tol=tol)
+        if decided:
+            why = (f"Newton's method from the end point gives a {name} state, stable (largest "
+                   f"growth rate {margin:.3g} < 0 besides the symmetry modes"
+                   f"{'; within its invariant plane ' + plane if plane else ''}), and the run "
+                   f"is within {d:.1e} of it")
+            return Verdict(name, True, A, nu, A_end, d, rates, margin, t, budget, cap, plane,
+                           why), t
+        budget = _budget(t, rates, d, tol, r0, budget, cap)
+        if t >= budget:
+            if abs(margin) <= sign_tol:
+                why = (f"the nearby {name} state is neutral to rounding (largest growth rate "
+                       f"{margin:.3g}): on a switch of the attractor")
+            elif t >= cap:
+                why = (f"time cap {CAP_T:g}/r0 reached {d:.1e} from the nearby {name} state "
+                       f"(slowest rate {np.min(np.abs(rates.real)) if rates.size else 0:.3g}, "
+                       f"{'stable' if margin < 0 else 'unstable'})")
+            else:
+                why = f"time budget reached {d:.1e} from the nearby {name} state"
+            return Verdict(UNDETERMINED, False, A, nu, A_end, d, rates, margin, t, budget, cap,
+                           plane, why), t
 
 
 def sweep(c, A0, dF, G_values, *, kernel=None, t_end=None, rtol=1e-10, atol=1e-14, tol=1e-6):
-    """Runs from the same A0 at fixed dF for each G (one ``integrate_batch`` call); a list of
-    :class:`Attractor`.  ``t_end`` defaults to 2000 / (smallest rate scale)."""
+    """Runs from the same A0 at fixed dF for each G (one ``integrate_batch`` call), each end point
+    judged like :func:`run` does (:func:`judge`, no further time): a list of :class:`Attractor`
+    named by the refined state (or "undetermined").  ``t_end`` defaults to 2000 / (smallest rate
+    scale)."""
     kernel = default_kernel() if kernel is None else kernel
     G_values = np.asarray(G_values, dtype=float)
     sc = [scales(c, dF, G) for G in G_values]
@@ -126,4 +328,9 @@ def sweep(c, A0, dF, G_values, *, kernel=None, t_end=None, rtol=1e-10, atol=1e-1
     res = kernel.integrate_batch(Y0, P, t_end, rtol, atol * min(a for _, a in sc))
     if np.any(res.status < 0):
         raise RuntimeError(f"integration failed for G = {G_values[res.status < 0]}")
-    return [classify(st.to_complex(y), dF, G, c, tol=tol) for y, G in zip(res.y, G_values)]
+    plane = invariant_plane(A0)
+    out = []
+    for y, G in zip(res.y, G_values):
+        name, A, nu, d, _, _, decided, _ = judge(st.to_complex(y), dF, G, c, plane=plane, tol=tol)
+        out.append(Attractor(name if decided else UNDETERMINED, A, nu, d, decided))
+    return out

@@ -6,7 +6,7 @@ for any amplitude A = (A_x, A_y) (a quasi-steady state contributes A(t) = e^(i n
 fast period the slow phase is a constant and is absorbed in omega t).  varphi (eq. phi def text,
 varphi(1) = 1) and ell_c (eq. ell solution at F = Fc) come from the "modes" entry of
 coefficients.json (double precision), else from the public functions
-derivation.linear.eigenfunction and derivation.deflection.ell_modes.
+numerics.linear.eigenfunction and numerics.deflection.ell_modes.
 """
 from __future__ import annotations
 
@@ -53,8 +53,8 @@ def modes(coeffs: Coefficients) -> Modes:
     try:
         from mpmath import mp
 
-        from derivation.deflection import ell_modes
-        from derivation.linear import eigenfunction
+        from numerics.deflection import ell_modes
+        from numerics.linear import eigenfunction
     except ImportError as exc:  # pragma: no cover - derivation is part of the project
         raise CoefficientsMissing("no mode data in coefficients.json; run `make derive`") from exc
     with mp.workdps(30):

@@ -5,7 +5,7 @@
  * Source:  amplitude_equation.json
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      882d0ecd57f20d98ae2ef1661e0735365b06944357daf5aad8d35103acecbbdc
+ * Emitter sha256:      9d2cb8674ca0e0c2bee697ea88135b507a24e9dfe3fa79578e81eec86583ddfd
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian
@@ -13,7 +13,13 @@
  *   eq. (amplitude steady)                -> sf_steady_residual
  * Scene: the full 4-dimensional system
  * State y = (Ax_r, Ax_i, Ay_r, Ay_i); p = (alpha_r, alpha_i, beta_r, beta_i, gamma_r, gamma_i, xi_par_r, xi_par_i, xi_perp_r, xi_perp_i, dF, G).
+ *
+ * Self-contained C99: every function is static inline and nothing is included, so a C program may
+ * #include this file and call any subset of the functions (clean under -Wall -Wextra -Werror).
  */
+
+#ifndef SF_KERNEL_FULL_C
+#define SF_KERNEL_FULL_C
 
 #define SF_SCENE "full"
 #define SF_DIM 4
@@ -65,7 +71,7 @@ static inline void sf_rhs(const double *restrict y, const double *restrict p, do
 }
 
 /* exact Jacobian of eq. (amplitude shear): J[i*SF_DIM + j] = d f_i / d y_j */
-static void sf_jacobian(const double *restrict y, const double *restrict p, double *restrict J)
+static inline void sf_jacobian(const double *restrict y, const double *restrict p, double *restrict J)
 {
     const double Ax_r = y[0];
     const double Ax_i = y[1];
@@ -139,7 +145,7 @@ static void sf_jacobian(const double *restrict y, const double *restrict p, doub
 }
 
 /* eq. (linearised about quasisteady): da/dt = L a about A = e^(i nu t) Abar, L[i*SF_DIM + j] */
-static void sf_linearisation(const double *restrict abar, double nu, const double *restrict p, double *restrict L)
+static inline void sf_linearisation(const double *restrict abar, double nu, const double *restrict p, double *restrict L)
 {
     const double abar0 = abar[0];
     const double abar1 = abar[1];
@@ -242,7 +248,7 @@ static void sf_linearisation(const double *restrict abar, double nu, const doubl
 }
 
 /* eq. (amplitude steady): residual of A = e^(i nu t) Abar (zero on a quasi-steady state) */
-static void sf_steady_residual(const double *restrict abar, double nu, const double *restrict p, double *restrict r)
+static inline void sf_steady_residual(const double *restrict abar, double nu, const double *restrict p, double *restrict r)
 {
     const double abar0 = abar[0];
     const double abar1 = abar[1];
@@ -289,3 +295,5 @@ static void sf_steady_residual(const double *restrict abar, double nu, const dou
     r[2] = abar2*dF*gamma_r + abar3*nu - beta_i*t22 + beta_r*t23 - gamma_i*t17 - t1*(abar2*xi_perp_r - abar3*xi_perp_i) + t11*t20 + t11*t21 - t16*t18 - t16*t19 - t18*t6 + t20*t9;
     r[3] = abar2*dF*gamma_i - abar2*nu + beta_i*t23 + beta_r*t22 + gamma_r*t17 - t1*(abar2*xi_perp_i + abar3*xi_perp_r) + t11*t18 + t11*t19 + t16*t20 + t16*t21 + t18*t9 + t20*t6;
 }
+
+#endif /* SF_KERNEL_FULL_C */

@@ -5,7 +5,7 @@
  * Source:  amplitude_equation.json
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      882d0ecd57f20d98ae2ef1661e0735365b06944357daf5aad8d35103acecbbdc
+ * Emitter sha256:      9d2cb8674ca0e0c2bee697ea88135b507a24e9dfe3fa79578e81eec86583ddfd
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian
@@ -13,7 +13,13 @@
  *   eq. (amplitude steady)                -> sf_steady_residual
  * Scene: G = 0: the shear-free equation (no xi terms; xi_*, G are ignored)
  * State y = (Ax_r, Ax_i, Ay_r, Ay_i); p = (alpha_r, alpha_i, beta_r, beta_i, gamma_r, gamma_i, xi_par_r, xi_par_i, xi_perp_r, xi_perp_i, dF, G).
+ *
+ * Self-contained C99: every function is static inline and nothing is included, so a C program may
+ * #include this file and call any subset of the functions (clean under -Wall -Wextra -Werror).
  */
+
+#ifndef SF_KERNEL_SHEAR_FREE_C
+#define SF_KERNEL_SHEAR_FREE_C
 
 #define SF_SCENE "shear_free"
 #define SF_DIM 4
@@ -55,7 +61,7 @@ static inline void sf_rhs(const double *restrict y, const double *restrict p, do
 }
 
 /* exact Jacobian of eq. (amplitude shear): J[i*SF_DIM + j] = d f_i / d y_j */
-static void sf_jacobian(const double *restrict y, const double *restrict p, double *restrict J)
+static inline void sf_jacobian(const double *restrict y, const double *restrict p, double *restrict J)
 {
     const double Ax_r = y[0];
     const double Ax_i = y[1];
@@ -123,7 +129,7 @@ static void sf_jacobian(const double *restrict y, const double *restrict p, doub
 }
 
 /* eq. (linearised about quasisteady): da/dt = L a about A = e^(i nu t) Abar, L[i*SF_DIM + j] */
-static void sf_linearisation(const double *restrict abar, double nu, const double *restrict p, double *restrict L)
+static inline void sf_linearisation(const double *restrict abar, double nu, const double *restrict p, double *restrict L)
 {
     const double abar0 = abar[0];
     const double abar1 = abar[1];
@@ -219,7 +225,7 @@ static void sf_linearisation(const double *restrict abar, double nu, const doubl
 }
 
 /* eq. (amplitude steady): residual of A = e^(i nu t) Abar (zero on a quasi-steady state) */
-static void sf_steady_residual(const double *restrict abar, double nu, const double *restrict p, double *restrict r)
+static inline void sf_steady_residual(const double *restrict abar, double nu, const double *restrict p, double *restrict r)
 {
     const double abar0 = abar[0];
     const double abar1 = abar[1];
@@ -262,3 +268,5 @@ static void sf_steady_residual(const double *restrict abar, double nu, const dou
     r[2] = abar3*nu - beta_i*t24 + beta_r*t23 - gamma_i*t18 + gamma_r*t17 + t11*t21 + t11*t22 - t16*t19 - t16*t20 - t19*t6 + t21*t9;
     r[3] = -abar2*nu + beta_i*t23 + beta_r*t24 + gamma_i*t17 + gamma_r*t18 + t11*t19 + t11*t20 + t16*t21 + t16*t22 + t19*t9 + t21*t6;
 }
+
+#endif /* SF_KERNEL_SHEAR_FREE_C */

@@ -1,6 +1,6 @@
 """The amplitude equation and its coefficient quadratures, derived from the forcing through the
 derived secularity condition, against the appendix (eqs. alpha beta gamma quad, xi quad, via
-derivation/reference.py) and eq. (amplitude shear) typed here by hand.
+crosscheck/appendix_integrands.py) and eq. (amplitude shear) typed here by hand.
 
 Typos: none found in eqs. (alpha beta gamma quad), (xi quad), (f W), (f new), (amplitude W),
 (amplitude shear). Two printed quadratures look different from the derived ones but are equal:
@@ -20,7 +20,7 @@ from mpmath import mp
 
 from derivation import amplitude as A
 from derivation import integrands as IT
-from derivation import reference as R
+from crosscheck import appendix_integrands as R
 from derivation import secularity as S
 from derivation import solutions
 from derivation.symbols import (W_x, W_y, Wc_x, Wc_y, c, chi, fd, g, reduce, s, vanishes, varphi)
@@ -46,7 +46,7 @@ def from_paper_forcing():
 
 
 def _values(doc, dps):
-    from derivation import coefficients as C
+    from numerics import coefficients as C
     return C.closed_form_values(doc, NAMES, dps, drag=Fraction(1, 2))
 
 

@@ -1,20 +1,21 @@
-"""Rigorous enclosures (derivation/balls.py): verification ladder step 3.
+"""Rigorous enclosures (numerics/balls.py): verification ladder step 3.
 
 The balls must contain the high-precision mpmath values, their proven digits must grow with the
-working precision, and they must prove every digit derivation.coefficients reports."""
+working precision, and they must prove every digit numerics.coefficients reports."""
 from fractions import Fraction
 
 import pytest
 from mpmath import mp
 
-flint = pytest.importorskip("flint")
+import flint  # noqa: F401  (a required dependency: the proof rung is never skipped)
 from flint import acb, arb  # noqa: E402
 
-from derivation import balls as B  # noqa: E402
-from derivation import coefficients as C  # noqa: E402
-from derivation import linear, reference, trees  # noqa: E402
-from derivation.artifacts import GENERATED  # noqa: E402
-from derivation.expoly import Basis, moment  # noqa: E402
+from numerics import balls as B  # noqa: E402
+from numerics import coefficients as C  # noqa: E402
+from numerics import linear, trees  # noqa: E402
+from crosscheck import appendix_integrands as reference  # noqa: E402
+from artifacts import GENERATED  # noqa: E402
+from numerics.expoly import Basis, moment  # noqa: E402
 
 NAMES = ["Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp"]
 

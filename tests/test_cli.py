@@ -1,4 +1,4 @@
-"""``python -m derivation coefficients``: output, caching, bad input (derivation/cli.py)."""
+"""``python -m numerics coefficients``: output, caching, bad input, side requests (numerics/cli.py)."""
 import json
 import os
 import subprocess
@@ -7,14 +7,15 @@ from pathlib import Path
 
 import pytest
 
-from derivation import cli
+import artifacts
+from numerics import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 PY = sys.executable
 
 
-def run(*args, cwd=None):
-    return subprocess.run([PY, "-m", "derivation", *args], capture_output=True, text=True,
+def run(*args, cwd=None, stage="numerics"):
+    return subprocess.run([PY, "-m", stage, *args], capture_output=True, text=True,
                           cwd=cwd or ROOT, timeout=300)
 
 
@@ -42,8 +43,10 @@ def test_prints_verified_digits_and_writes_the_contract_json(tmp_path):
     assert doc["values"]["alpha"]["re"].startswith("-451.0376539")
     assert "im" not in doc["values"]["Fc"]
     prov = doc["provenance"]
-    for key in ("working_precisions", "method", "versions", "seconds", "code_sha256"):
+    for key in ("working_precisions", "method", "versions", "code_sha256"):
         assert key in prov
+    for key in ("seconds", "created"):   # run-dependent: never in an artefact (a rerun reproduces it)
+        assert key not in prov
     assert prov["working_precisions"] == [60, 70]
     assert set(doc["modes"]) == {"varphi", "ell"}
 
@@ -54,7 +57,7 @@ def test_rerun_is_served_from_the_cache(tmp_path, monkeypatch, capsys):
     assert cli.main(args) == 0
     first = (tmp_path / "coefficients.json").read_text()
     capsys.readouterr()
-    from derivation import coefficients
+    from numerics import coefficients
 
     def boom(*a, **k):
         raise AssertionError("recomputed although cached")
@@ -129,7 +132,7 @@ def test_bad_integrands_file_is_a_one_line_error(tmp_path):
 def test_missing_default_integrands_points_to_derive(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(cli, "INTEGRANDS", tmp_path / "integrands.json")
     assert cli.main(["coefficients", "--out", str(tmp_path / "out")]) == 2
-    assert "python -m derivation derive" in capsys.readouterr().err
+    assert "make derive" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
 
 
@@ -140,7 +143,7 @@ def test_no_command_and_unknown_command_exit_2():
 
 
 def test_coefficient_path_does_not_import_sympy(tmp_path):
-    code = ("import sys; from derivation import cli; "
+    code = ("import sys; from numerics import cli; "
             f"rc = cli.main(['coefficients', '--digits', '20', '--integrands', 'reference', '--out', {str(tmp_path)!r}]); "
             "assert 'sympy' not in sys.modules, 'sympy imported'; sys.exit(rc)")
     r = subprocess.run([PY, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
@@ -150,7 +153,7 @@ def test_coefficient_path_does_not_import_sympy(tmp_path):
 def test_all_derives_then_computes_from_the_derived_integrands(tmp_path):
     """`all` = derive (writes <out>/integrands.json) + coefficients from it; the derived trees
     must give the same verified digits as the hand-typed appendix forms."""
-    r = run("all", "--digits", "25", "--out", str(tmp_path))
+    r = run("all", "--digits", "25", "--out", str(tmp_path), stage="derivation")
     assert r.returncode == 0, r.stderr
     doc = json.loads((tmp_path / "coefficients.json").read_text())
     assert doc["inputs"]["integrands"] == str(tmp_path / "integrands.json")
@@ -159,3 +162,45 @@ def test_all_derives_then_computes_from_the_derived_integrands(tmp_path):
     want = json.loads((tmp_path / "ref" / "coefficients.json").read_text())["values"]
     for name in ("Fc", "omega", "alpha", "beta", "gamma", "xi_par", "xi_perp"):
         assert doc["values"][name] == want[name], name
+
+
+def test_old_spelling_runs_the_numerics_stage(tmp_path):
+    """`python -m derivation coefficients` is kept as an alias of `python -m numerics coefficients`."""
+    r = run("coefficients", "--digits", "20", "--only", "gamma", "--json", stage="derivation")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["values"]["gamma"]["re"].startswith("7.344802561137407594")
+
+
+@pytest.mark.parametrize("args", [
+    ["--digits", "20", "--drag", "0.3"],
+    ["--digits", "20", "--only", "gamma"],
+    ["--digits", "16"],
+])
+def test_side_requests_never_write_the_tracked_outputs(args):
+    """Only the main job (--main-job, run by make derive) writes generated/coefficients.json."""
+    tracked = artifacts.GENERATED / "coefficients.json"
+    before = (tracked.read_bytes(), tracked.stat().st_mtime_ns)
+    r = run("coefficients", *args)
+    assert r.returncode == 0, r.stderr
+    assert "=" in r.stdout
+    r = run("coefficients", *args, "--out", str(artifacts.GENERATED))
+    assert r.returncode == 2 and "main job" in r.stderr
+    assert (tracked.read_bytes(), tracked.stat().st_mtime_ns) == before
+
+
+@pytest.mark.parametrize("args", [["--drag", "0.3"], ["--only", "gamma"], ["--shear-free"],
+                                  ["--route", "quad"], ["--integrands", "reference"],
+                                  ["--out", "elsewhere"]])
+def test_main_job_is_the_full_set_only(args):
+    r = run("coefficients", "--main-job", *args)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_main_job_restored_from_cache_leaves_the_file_untouched():
+    tracked = artifacts.GENERATED / "coefficients.json"
+    committed = json.loads(tracked.read_text())["inputs"]
+    before = (tracked.read_bytes(), tracked.stat().st_mtime_ns)
+    r = run("coefficients", "--digits", str(committed["digits"]), "--prove", "--main-job")
+    assert r.returncode == 0, r.stderr
+    assert "unchanged" in r.stderr
+    assert (tracked.read_bytes(), tracked.stat().st_mtime_ns) == before

@@ -4,14 +4,11 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
-pytest.importorskip("flint")
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_prove_records_a_proof_of_every_printed_digit(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "derivation", "coefficients", "--digits", "40",
+    proc = subprocess.run([sys.executable, "-m", "numerics", "coefficients", "--digits", "40",
                            "--prove", "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert "every printed digit proven" in proc.stdout

@@ -288,11 +288,9 @@ def test_build_cache_and_compiler_errors(kernels, monkeypatch, tmp_path):
 
 
 def test_shear_free_derivation_agrees_with_the_G0_scene(kernels):
-    """The derivation's separate shear-free equation (when present) gives the same kernel as
+    """The derivation's separate shear-free equation gives the same kernel as
     setting G = 0 in the full one: two derivations, one right-hand side."""
     path = af.ROOT / "generated" / "amplitude_equation_shear_free.json"
-    if not path.exists() or not af.DERIVED.exists():
-        pytest.skip("the derivation's shear-free equation is not there")
     other = Kernel("shear_free", equation=path)
     rng = np.random.default_rng(6)
     y = rng.normal(size=(1000, 4)) * 0.05
@@ -302,23 +300,30 @@ def test_shear_free_derivation_agrees_with_the_G0_scene(kernels):
 
 
 def test_default_kernel_source_is_regenerated_only_when_the_equation_changes(monkeypatch,
-                                                                             tmp_path):
+                                                                             tmp_path, capsys):
+    """Loading a Kernel never writes generated/kernel_*.c: C for a stale or missing kernel is
+    emitted into generated/cache/codegen/ (once, reused while the equation is unchanged)."""
     from codegen import kernel as kmod
-    from derivation import artifacts
+    import artifacts
     monkeypatch.setattr(artifacts, "GENERATED", tmp_path)
     eq = af.write_fixture(tmp_path / "amplitude_equation.json")
     monkeypatch.setattr(kmod, "_SOURCE_CACHE", {})
+    monkeypatch.setattr(kmod, "_NOTED", set())
     k = Kernel("planar")
     c_file = tmp_path / "kernel_planar.c"
-    assert c_file.exists() and k.c_source == c_file.read_text()
-    stamp = c_file.stat().st_mtime_ns
+    assert not c_file.exists()
+    cached = list((tmp_path / "cache" / "codegen").glob("kernel_planar-*.c"))
+    assert len(cached) == 1 and k.c_source == cached[0].read_text()
+    note = capsys.readouterr().err
+    assert note.count("\n") == 1 and "make derive" in note and "kernel_planar.c is missing" in note
+    stamp = cached[0].stat().st_mtime_ns
     # a rerun of the derivation that changes only provenance keeps the C file
     doc = json.loads(eq.read_text())
     doc["provenance"] = {"rerun": True}
     eq.write_text(json.dumps(doc))
     kmod._SOURCE_CACHE.clear()
-    Kernel("planar")
-    assert c_file.stat().st_mtime_ns == stamp
+    assert Kernel("planar").c_source == k.c_source
+    assert cached[0].stat().st_mtime_ns == stamp and not c_file.exists()
     # a changed equation regenerates it (here: beta dropped)
     Ax, Ay, Acx, Acy = sp.symbols("A_x A_y Ac_x Ac_y")
     al, ga, dF = sp.symbols("alpha gamma dF")
@@ -331,3 +336,18 @@ def test_default_kernel_source_is_regenerated_only_when_the_equation_changes(mon
     assert k2.c_source != k.c_source and "beta_r" not in body
     y, p = np.array([0.1, 0.2]), af.params(0.1, 1.0)
     assert not np.allclose(k2.rhs(y, p), k.rhs(y, p))
+    assert not c_file.exists()
+    # a stale committed file is used by nobody and left untouched; once the main job has
+    # re-emitted it, it is the one loaded, without a note
+    c_file.write_text(k.c_source)
+    kmod._SOURCE_CACHE.clear()
+    kmod._NOTED.clear()         # the note comes once per process and equation
+    capsys.readouterr()
+    assert Kernel("planar").c_source == k2.c_source and c_file.read_text() == k.c_source
+    assert "kernel_planar.c is stale" in capsys.readouterr().err
+    from codegen.__main__ import main
+    assert main(["emit", "--scene", "planar"]) == 0
+    kmod._SOURCE_CACHE.clear()
+    capsys.readouterr()
+    assert Kernel("planar").c_source == c_file.read_text() == k2.c_source
+    assert capsys.readouterr().err == ""

@@ -1,4 +1,4 @@
-"""Coefficients with verified digits (derivation/coefficients.py), driven by the reference trees
+"""Coefficients with verified digits (numerics/coefficients.py), driven by the reference trees
 (and by generated/integrands.json when the derivation has produced it)."""
 from fractions import Fraction
 from pathlib import Path
@@ -6,9 +6,10 @@ from pathlib import Path
 import pytest
 from mpmath import mp
 
-from derivation import coefficients as C
-from derivation import reference, trees
-from derivation.artifacts import GENERATED
+from numerics import coefficients as C
+from numerics import trees
+from crosscheck import appendix_integrands as reference
+from artifacts import GENERATED
 
 from fixtures.paper_values import PRINTED as PAPER  # noqa: E402
 
@@ -71,7 +72,7 @@ def test_quad_route_converges_to_the_closed_form():
 
 
 def test_subset_builds_only_what_it_needs(monkeypatch):
-    from derivation import deflection
+    from numerics import deflection
 
     def no_ell(*a, **k):
         raise AssertionError("ell_c built for a request that does not use it")
@@ -90,7 +91,7 @@ def test_subset_builds_only_what_it_needs(monkeypatch):
 
 
 def test_threshold_only_request_builds_no_fields(monkeypatch):
-    from derivation import linear
+    from numerics import linear
     monkeypatch.setattr(linear, "eigenfunction", lambda *a: (_ for _ in ()).throw(AssertionError))
     r = C.compute([], digits=30, doc=REF)
     assert set(r.values) == {"Fc", "omega"} and r.fields == []
@@ -136,7 +137,6 @@ def test_modes_for_downstream_stages_reconstruct_varphi():
 DERIVED = GENERATED / "integrands.json"
 
 
-@pytest.mark.skipif(not DERIVED.exists(), reason="the derivation has not written generated/integrands.json")
 def test_derived_integrands_match_the_hand_typed_appendix():
     doc = trees.load(DERIVED)
     # Lambda's sign/normalisation is a convention; the coefficients are not

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from mpmath import mp
 
-from derivation import deflection as D
+from numerics import deflection as D
 
 F_VALUES = [0.0, 1e-12, 1e-6, 1e-3, 1.0, 37.7, 1e3, 1e4]
 S = np.linspace(0.0, 1.0, 401)[1:]

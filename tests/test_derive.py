@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from derivation import derive, trees
+from derivation import derive
+from numerics import trees
 
 ROOT = Path(__file__).resolve().parents[1]
 PY = sys.executable
@@ -19,21 +20,11 @@ def _run(code, cwd=ROOT):
     return out
 
 
-def _derive_cli(*args):
-    return subprocess.run([PY, "-m", "derivation", "derive", *args], cwd=ROOT, capture_output=True,
-                          text=True, timeout=600)
-
-
 @pytest.fixture(scope="module")
-def full(tmp_path_factory):
-    out = tmp_path_factory.mktemp("derive_full")
-    r = _derive_cli("--out", str(out))
-    assert r.returncode == 0, r.stderr
-    return out, r
-
-
-def _strip(doc):
-    return {k: v for k, v in doc.items() if k != "provenance"}
+def full(derived):
+    """The session's one derivation (tests/conftest.py): its folder and the full run's output."""
+    out, runs = derived
+    return out, runs["full"]
 
 
 def test_outputs_exist_and_follow_the_contract(full):
@@ -65,26 +56,23 @@ def test_cached_rerun_recomputes_nothing_and_imports_no_sympy(full):
     assert before == after
 
 
-def test_forced_rerun_gives_identical_bytes_apart_from_provenance(full, tmp_path):
+def test_a_derivation_from_scratch_reproduces_the_committed_bytes(full):
+    """Outputs carry no run times or dates: deriving again gives the committed files exactly."""
     out, _ = full
-    r = _derive_cli("--out", str(tmp_path), "--force")
-    assert r.returncode == 0, r.stderr
-    for key in ("integrands", "amplitude"):
-        a = json.loads(derive.output_paths(out, True)[key].read_text())
-        b = json.loads(derive.output_paths(tmp_path, True)[key].read_text())
-        assert _strip(a) == _strip(b)
-    assert derive.output_paths(out, True)["tex"].read_bytes() == derive.output_paths(tmp_path, True)["tex"].read_bytes()
+    committed = derive.output_paths(ROOT / "generated", True)
+    for key, path in derive.output_paths(out, True).items():
+        assert path.read_bytes() == committed[key].read_bytes(), key
 
 
 def test_stale_key_triggers_recomputation(full, tmp_path):
     out, _ = full
+    # outputs alone (a fresh clone: committed files, no local cache) are not a cache hit
     for name in ("integrands.json", "amplitude_equation.json", "derivation.tex"):
         (tmp_path / name).write_bytes((out / name).read_bytes())
-    doc = json.loads((tmp_path / "integrands.json").read_text())
-    doc["inputs_sha256"] = "0" * 64
-    (tmp_path / "integrands.json").write_text(json.dumps(doc))
-    assert not derive.cached(derive.output_paths(tmp_path, True), derive.inputs_key(True))
-    assert derive.cached(derive.output_paths(out, True), derive.inputs_key(True))
+    assert not derive.cached(tmp_path, derive.inputs_key(True), True)
+    assert derive.cached(out, derive.inputs_key(True), True)
+    # a key of other sources or options finds nothing
+    assert not derive.cached(out, "0" * 64, True)
 
 
 def test_shear_free_is_separate_and_derived_without_shear_terms(full):

@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 from mpmath import mp
 
-from derivation import coefficients as C
-from derivation import trees
-from derivation.artifacts import GENERATED
+from numerics import coefficients as C
+from numerics import trees
+from artifacts import GENERATED
 
 ROOT = Path(__file__).resolve().parent.parent
 DIGITS = 30
@@ -59,7 +59,7 @@ def test_coefficients_are_affine_in_drag(by_drag):
 
 
 def test_command_line_records_the_drag(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "derivation", "coefficients", "--digits", "30",
+    proc = subprocess.run([sys.executable, "-m", "numerics", "coefficients", "--digits", "30",
                            "--drag", "0.3", "--out", str(tmp_path)],
                           cwd=ROOT, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr

@@ -1,9 +1,9 @@
-"""Exponential polynomials: exact exponent bookkeeping and exact quadrature (derivation/expoly.py)."""
+"""Exponential polynomials: exact exponent bookkeeping and exact quadrature (numerics/expoly.py)."""
 import pytest
 from hypothesis import given, settings, strategies as st
 from mpmath import mp
 
-from derivation.expoly import Basis, ExpPoly, moment
+from numerics.expoly import Basis, ExpPoly, moment
 
 
 def basis():

@@ -2,8 +2,8 @@
 
 The whole pipeline (derivation with and without shear, coefficients at the committed precision,
 C emission) is rerun from scratch into a temporary folder; every committed artefact must come out
-identical, apart from the ``provenance`` block (run times, dates, versions) that records how it
-was made rather than what it is.
+byte for byte identical (artefacts carry no run times or dates), apart from where the integrands
+were read from, which is bookkeeping of the run (the integrands' sha256 is compared).
 """
 import json
 import subprocess
@@ -28,28 +28,23 @@ def _committed():
 
 
 def _essential(path):
-    """The part of an artefact that states a result (JSON without its provenance block)."""
-    if path.suffix == ".json":
+    """An artefact's bytes, except where a coefficient run read its integrands from."""
+    if path.name == "coefficients.json":
         doc = json.loads(path.read_text())
-        doc.pop("provenance", None)
         # where the integrands were read from is bookkeeping; which integrands (sha256) is not
         doc.get("inputs", {}).pop("integrands", None)
         return doc
-    return path.read_text()
+    return path.read_bytes()
 
 
 @pytest.fixture(scope="module")
-def regenerated(tmp_path_factory):
-    out = tmp_path_factory.mktemp("generated")
-    _run("derivation", "derive", "--out", str(out), "--force")
-    _run("derivation", "derive", "--shear-free", "--out", str(out), "--force")
-    # regenerate exactly the request recorded in the file (digits, drag, subset, shear-free)
-    committed = json.loads((GENERATED / "coefficients.json").read_text())["inputs"]
-    extra = (["--only", ",".join(committed["only"])] if committed.get("only") else []) + \
-        (["--shear-free"] if committed.get("shear_free") else [])
-    _run("derivation", "coefficients", "--digits", str(committed["digits"]),
-         "--drag", committed["drag"], "--integrands", str(out / "integrands.json"), "--out", str(out),
-         *extra)
+def regenerated(derived):
+    out, _ = derived
+    # regenerate exactly the main job's request recorded in the file (digits, proof)
+    committed = json.loads((GENERATED / "coefficients.json").read_text())
+    proved = ["--prove"] if "proof" in committed["provenance"] else []
+    _run("numerics", "coefficients", "--digits", str(committed["inputs"]["digits"]), *proved,
+         "--integrands", str(out / "integrands.json"), "--out", str(out))
     _run("codegen", "emit", "--equation", str(out / "amplitude_equation.json"), "--out", str(out))
     return out
 

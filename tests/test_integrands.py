@@ -8,7 +8,8 @@ from mpmath import mp
 from derivation import amplitude as A
 from derivation import integrands as IT
 from derivation import secularity as S
-from derivation import solutions, trees
+from derivation import solutions
+from numerics import trees
 from derivation.symbols import Fc, I, Integral, c, ell, fd, omega, p, q, s, varphi, varphic
 
 

@@ -8,7 +8,7 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from codegen import reference
+from crosscheck import amplitude_equation as reference
 from codegen.kernel import IntegrationError, Kernel
 
 _spec = importlib.util.spec_from_file_location(

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from mpmath import mp
 
-from derivation import linear as L
+from numerics import linear as L
 
 PAPER_FC = "37.695"      # printed to 5 significant digits (Section 3)
 PAPER_OMEGA = "191.26"

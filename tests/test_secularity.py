@@ -117,7 +117,7 @@ def test_secularity_condition_is_eq_solvability():
 def test_secularity_condition_holds_for_a_manufactured_solution():
     """Any fields with r(0) = t(0) = 0, M(1) = 0 solve the forced problem with forcing equal to
     their residuals; the condition must then hold, with the true adjoint at the threshold."""
-    from derivation import linear
+    from numerics import linear
 
     sc = S.secularity_condition()
     r = (s**2 + s**3 / 3, 2 * s**2 - s**4)

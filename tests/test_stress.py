@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 from mpmath import mp
 
-from derivation import deflection as D
-from derivation import linear as L
+from numerics import deflection as D
+from numerics import linear as L
 from dynamics.states import NoConvergence
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -112,11 +112,9 @@ C_IM_BETA_ZERO_25 = "0.1243893689177089224166370"
 
 
 def test_guard_doubling_recovers_a_nearly_zero_imaginary_part():
-    from derivation import coefficients as C
-    from derivation import trees as T
+    from numerics import coefficients as C
+    from numerics import trees as T
     path = ROOT / "generated" / "integrands.json"
-    if not path.exists():
-        pytest.skip("generated/integrands.json missing (run make derive)")
     doc = T.load(path)
     r = C.compute(["beta"], 30, C_IM_BETA_ZERO_25, doc)
     assert len(r.attempts) >= 2                      # |Im beta| ~ 4e-23: first pair cannot agree
@@ -133,11 +131,8 @@ def test_guard_doubling_recovers_a_nearly_zero_imaginary_part():
 # ----------------------------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def coeffs():
-    from dynamics.coefficients import CoefficientsMissing, load
-    try:
-        return load()
-    except CoefficientsMissing:
-        pytest.skip("generated/coefficients.json missing (run make derive)")
+    from dynamics.coefficients import load
+    return load()     # generated/ is committed: a missing file is a failure, not a skip
 
 
 @pytest.fixture(scope="module")

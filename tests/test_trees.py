@@ -1,12 +1,12 @@
-"""Integrand trees: format checks, builder DSL, closed-form and pointwise evaluation (derivation/trees.py)."""
+"""Integrand trees: format checks, builder DSL, closed-form and pointwise evaluation (numerics/trees.py)."""
 import json
 
 import pytest
 from mpmath import mp
 
-from derivation import trees as T
-from derivation.expoly import Basis, ExpPoly
-from derivation.trees import I, L, P, Pc, V, Vc, integral, num, sym, var
+from numerics import trees as T
+from numerics.expoly import Basis, ExpPoly
+from numerics.trees import I, L, P, Pc, V, Vc, integral, num, sym, var
 
 s, p, q = var("s"), var("p"), var("q")
 

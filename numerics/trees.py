@@ -8,7 +8,7 @@ so the numerics evaluate *data*, never code written for particular formulas.
 
 Two evaluations, deliberately independent of each other:
 
-* :class:`Evaluator` (closed form): every field is an :class:`~derivation.expoly.ExpPoly`, so
+* :class:`Evaluator` (closed form): every field is an :class:`~numerics.expoly.ExpPoly`, so
   each node evaluates exactly to an ExpPoly in one variable (or a number); ``int`` nodes become
   antiderivatives / definite integrals with no quadrature error.
 * :class:`PointwiseEvaluator` (mpmath.quad): fields are numbers at points, integrals are
@@ -19,7 +19,7 @@ Scope of the closed form: an ``int`` body may depend only on its own variable (t
 nested integral in the appendix); limits are constants or a bare ``["var", name]``.  Anything else
 is rejected by :func:`validate` with the path of the offending node.
 
-Building trees readably (used by :mod:`derivation.reference`):
+Building trees readably (used by :mod:`crosscheck.appendix_integrands`):
 
 >>> s, p = var("s"), var("p")
 >>> t = integral(V(1, p) ** 2, p, 0, s)
@@ -77,7 +77,7 @@ def validate(tree, path="tree"):
     >>> validate(["pow", ["var", "s"], -1])
     Traceback (most recent call last):
     ...
-    derivation.trees.TreeError: tree: negative power of an expression that depends on ['s']
+    numerics.trees.TreeError: tree: negative power of an expression that depends on ['s']
     """
     if not isinstance(tree, list) or not tree or not isinstance(tree[0], str):
         raise TreeError(f"{path}: a node must be a non-empty list starting with an op name, got {tree!r}")
@@ -201,7 +201,7 @@ def load(path):
 
 def save(path, doc):
     """Validate and write a document atomically."""
-    from .artifacts import atomic_write_text
+    from artifacts import atomic_write_text
     validate_document(doc)
     atomic_write_text(path, dumps(doc))
 
@@ -272,15 +272,15 @@ _rational = Basis.rational   # an exact Fraction at the mpmath precision
 class Evaluator:
     """Closed-form evaluation of trees with ExpPoly fields, in the scalar type of their basis.
 
-    With a :class:`~derivation.expoly.Basis` this runs at the caller's mpmath precision; with a
-    :class:`derivation.balls.BallBasis` every number is an acb ball (:class:`derivation.balls.BallEvaluator`).
+    With a :class:`~numerics.expoly.Basis` this runs at the caller's mpmath precision; with a
+    :class:`numerics.balls.BallBasis` every number is an acb ball (:class:`numerics.balls.BallEvaluator`).
 
     ``symbols``: {"Fc", "omega", "c"} -> numbers; ``fields``: field name -> ExpPoly (built on one
-    :class:`~derivation.expoly.Basis`).  :meth:`value` returns a number for a number-valued tree
+    :class:`~numerics.expoly.Basis`).  :meth:`value` returns a number for a number-valued tree
     and an ExpPoly for a tree in one variable.  Results of shared subtrees are memoised, and
     ``work`` counts node evaluations per op (the work log the tests inspect).
 
-    >>> from derivation.expoly import Basis
+    >>> from numerics.expoly import Basis
     >>> with mp.workdps(20):
     ...     B = Basis([mp.mpc(0, 1)], [(0, -1)])
     ...     e = ExpPoly.from_modes(B, [(1,)], [1])            # e^(i s)

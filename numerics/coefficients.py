@@ -3,12 +3,12 @@
 Fc and omega (eq. linear homogeneous threshold), Lambda = -int_0^1 conj(phi)' varphi ds, and
 alpha, beta, gamma (eq. alpha beta gamma quad), xi_par, xi_perp (eq. xi quad), from integrand
 trees (``generated/integrands.json`` written by the derivation, or the hand-typed cross-check
-:mod:`derivation.reference`).
+:mod:`crosscheck.appendix_integrands`).
 
 Closed form (the default route): varphi, phi and ell_c are exponential polynomials over the
 exponent basis (k1, k2, conj k1, conj k2, i kappa), so every tree evaluates exactly
-(:class:`derivation.trees.Evaluator`).  Independent route: the same trees evaluated pointwise with
-``mpmath.quad`` (:class:`derivation.trees.PointwiseEvaluator`) and ell_c from the printed
+(:class:`numerics.trees.Evaluator`).  Independent route: the same trees evaluated pointwise with
+``mpmath.quad`` (:class:`numerics.trees.PointwiseEvaluator`) and ell_c from the printed
 trigonometric form, eq. (ell solution app).
 
 Verified digits: everything is computed at two working precisions (digits + g, digits + 2g) and
@@ -194,9 +194,9 @@ class _PointFields:
 def quad_values(doc, names, dps, drag=Fraction(1, 2), method="gauss-legendre", work=None):
     """Same as :func:`closed_form_values` by mpmath.quad (the independent cross-check route).
 
-    ell_c is taken from the printed trigonometric form (derivation.reference.ell_closed_form).
+    ell_c is taken from the printed trigonometric form (crosscheck.appendix_integrands.ell_closed_form).
     """
-    from .reference import ell_closed_form
+    from crosscheck.appendix_integrands import ell_closed_form
     with mp.workdps(dps):
         need = _base(needed_fields(doc, names))
         lin = _linear()
@@ -292,7 +292,7 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
 
     names: subset of the document's coefficient names (default: all; shear_free: alpha, beta,
     gamma).  doc: an integrands document (default: generated/integrands.json, the derivation's
-    output; derivation.reference.DOCUMENT holds the hand-typed cross-check).  route:
+    output; crosscheck.appendix_integrands.DOCUMENT holds the hand-typed cross-check).  route:
     "closed" (exact exponential quadrature) or "quad" (mpmath.quad).  Returns a :class:`Result`.
 
     >>> r = compute(["gamma"], digits=12)
@@ -305,7 +305,7 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
         raise ValueError(f"digits must be between 1 and {MAX_DIGITS}, got {digits}")
     c = parse_drag(drag) if not isinstance(drag, Fraction) else drag
     if doc is None:     # the pipeline's own derived integrands (reference.py is the cross-check)
-        from .artifacts import GENERATED
+        from artifacts import GENERATED
         doc = T.load(GENERATED / "integrands.json")
     T.validate_document(doc)
     names = resolve_request(doc, names, c, shear_free)

@@ -5,7 +5,7 @@ round outward, so the true value lies in the ball.  The chain, with no unproven 
 
 1. Threshold (eq. linear homogeneous threshold).  The two real equations
    f(F, omega) = (Re D(i omega; F), Im D(i omega; F)) = 0, with D the dispersion determinant of
-   :func:`derivation.linear.dispersion` (same formula: D = g'''(1)^2 + F g''(1)^2 + lambda g(1) g''(1),
+   :func:`numerics.linear.dispersion` (same formula: D = g'''(1)^2 + F g''(1)^2 + lambda g(1) g''(1),
    divided differences of the even entire functions sinh(k)/k, cosh(k) of z = k^2), are checked by
    a Krawczyk test around the mpmath value x~:
 
@@ -15,7 +15,7 @@ round outward, so the true value lies in the ball.  The chain, with no unproven 
    arithmetic.  K(X) inside the interior of X proves that f has exactly one zero in X, and that it
    lies in K(X); iterating X <- K(X) intersect X shrinks the box to the rounding level.  (Which zero it is
    -- the first crossing of the leading pair -- rests on the collocation scan of
-   :mod:`derivation.linear`, not on this proof.)
+   :mod:`numerics.linear`, not on this proof.)
 
 2. Modes.  With (Fc, omega) as balls, the roots k1, k2 of k^4 + Fc k^2 + i omega = 0, the
    eigenfunction varphi (eq. phi def text, varphi(1) = 1) and the adjoint phi (eq. adjoint def,
@@ -23,10 +23,10 @@ round outward, so the true value lies in the ball.  The chain, with no unproven 
    replaced by the normalisation).  A successful ball solve proves every matrix in the ball
    regular, so its enclosure holds for the true (Fc, omega), where the dropped condition holds
    too; each of the four choices of dropped condition is solved and the enclosures intersected.
-   ell_c is eq. (ell solution app) in balls (:func:`derivation.deflection.ell_modes`).
+   ell_c is eq. (ell solution app) in balls (:func:`numerics.deflection.ell_modes`).
 
 3. Quadrature.  The integrand trees (``generated/integrands.json``) are evaluated by exact
-   exponential-polynomial algebra: :mod:`derivation.expoly` and :class:`derivation.trees.Evaluator`
+   exponential-polynomial algebra: :mod:`numerics.expoly` and :class:`numerics.trees.Evaluator`
    themselves, on a :class:`BallBasis` whose scalar operations are acb ones (the same exact integer
    exponent keys, so m = 0 is decided exactly; only exactly-zero balls are dropped).  The moments J_k(m) = int_0^1 s^k e^(m s) ds are evaluated at the exact
    midpoint of m (power series with a rigorous tail bound for |m| < 1, the closed form with extra
@@ -39,7 +39,7 @@ the true value included, has that n-digit rounding; a complex ball takes the few
 
 Public API: :func:`threshold_ball`, :func:`modes_ball`, :func:`enclose` (-> :class:`Enclosure`),
 :func:`proven_digits`, :func:`prove`, :func:`certify` (check a
-:class:`derivation.coefficients.Result` digit by digit), :func:`moment_ball`, :func:`dispersion_ball`.
+:class:`numerics.coefficients.Result` digit by digit), :func:`moment_ball`, :func:`dispersion_ball`.
 Needs python-flint (optional extra ``balls``).
 """
 from __future__ import annotations
@@ -79,7 +79,7 @@ class BallError(RuntimeError):
 
 def _need_flint():
     if flint is None:
-        raise ImportError("derivation.balls needs python-flint: pip install python-flint "
+        raise ImportError("numerics.balls needs python-flint: pip install python-flint "
                           "(or the package extra 'balls')")
 
 
@@ -269,7 +269,7 @@ def _value(x):
 
 
 def _z_roots_ball(lam, F):
-    """(z_small, z_large) of z^2 + F z + lam = 0 (labels as in derivation.linear: the root of
+    """(z_small, z_large) of z^2 + F z + lam = 0 (labels as in numerics.linear: the root of
     larger midpoint modulus is computed without cancellation, the other from z1 z2 = lam)."""
     disc = (F * F - 4 * lam).sqrt()
     zp, zm = -(F + disc) / 2, -(F - disc) / 2
@@ -289,7 +289,7 @@ def _dispersion_any(lam, F):
 
 
 def dispersion_ball(lam, F):
-    """Ball enclosure of the dispersion determinant D(lam; F) of :func:`derivation.linear.dispersion`
+    """Ball enclosure of the dispersion determinant D(lam; F) of :func:`numerics.linear.dispersion`
     for acb/arb (or mpmath/exact) inputs at flint's current precision.
 
     Valid for every point of the input balls as long as k1 != k2 and k != 0 are separated by the
@@ -355,7 +355,7 @@ def _krawczyk(x, r):
 def threshold_ball(dps=None, start=None, refine=3, drift=1e-6):
     """Proven enclosure of the threshold (Fc, omega) at flint working precision ``dps`` digits.
 
-    start: midpoint guess (F, omega) (default: :func:`derivation.linear.threshold` at ``dps``).
+    start: midpoint guess (F, omega) (default: :func:`numerics.linear.threshold` at ``dps``).
     The guess is first polished by (unverified) Newton steps on the ball midpoints, which may
     move it by at most ``drift`` relatively (so the proof is about the zero the guess meant),
     then the Krawczyk test runs on a box 64 Newton steps wide (inflated 4x, up to 6 times).
@@ -488,7 +488,7 @@ def modes_ball(Fc, omega):
 
 
 # ----------------------------------------------------------------------------------------------
-# exponential polynomials with acb coefficients: derivation.expoly's algebra on a ball basis
+# exponential polynomials with acb coefficients: numerics.expoly's algebra on a ball basis
 # ----------------------------------------------------------------------------------------------
 def _exact_zero(c):
     if not isinstance(c, acb):
@@ -506,8 +506,8 @@ def _ball_sum(xs):
 class BallBasis(Basis):
     """Exponent basis values b_i (acb balls) and conjugation map conj(b_i) = sign b_j.
 
-    The :class:`derivation.expoly.Basis` scalar hooks in ball arithmetic, so
-    :class:`derivation.expoly.ExpPoly` (alias :data:`BallExpPoly`) on this basis has acb
+    The :class:`numerics.expoly.Basis` scalar hooks in ball arithmetic, so
+    :class:`numerics.expoly.ExpPoly` (alias :data:`BallExpPoly`) on this basis has acb
     coefficients: only exactly-zero balls are dropped, and the moments are :func:`moment_ball`.
 
     int_0^1 s e^(-s) e^(2 s) ds = int_0^1 s e^s ds = 1, as a ball:
@@ -615,7 +615,7 @@ BallExpPoly = ExpPoly
 
 
 # ----------------------------------------------------------------------------------------------
-# tree evaluation in balls: derivation.trees.Evaluator on a BallBasis
+# tree evaluation in balls: numerics.trees.Evaluator on a BallBasis
 # ----------------------------------------------------------------------------------------------
 class BallEvaluator(T.Evaluator):
     """Closed-form evaluation of integrand trees with ball ExpPoly fields.
@@ -694,7 +694,7 @@ def _format(x, n):
 
 
 def _default_doc():
-    from .artifacts import GENERATED
+    from artifacts import GENERATED
     return T.load(GENERATED / "integrands.json")
 
 
@@ -705,7 +705,7 @@ def _names(doc, names, drag):
 
 
 def default_guard(digits):
-    """Guard digits of :func:`prove` / :func:`certify`: as derivation.coefficients.compute's
+    """Guard digits of :func:`prove` / :func:`certify`: as numerics.coefficients.compute's
     first working precision (max(10, digits // 50))."""
     return max(10, int(digits) // 50)
 
@@ -793,7 +793,7 @@ def _certify(result, doc, drag, guard, max_attempts):
 
 
 def certify(result, doc=None, drag="1/2", guard=None, max_attempts=3):
-    """Prove the digits a :class:`derivation.coefficients.Result` reports (verification ladder
+    """Prove the digits a :class:`numerics.coefficients.Result` reports (verification ladder
     step 3 for a ``coefficients`` run); doc and drag must be the ones the result was computed
     with (doc default: generated/integrands.json).
 
@@ -810,16 +810,14 @@ def certify(result, doc=None, drag="1/2", guard=None, max_attempts=3):
 def proof_record(result, doc=None, drag="1/2"):
     """JSON-ready record of :func:`certify` for ``coefficients.json`` provenance (the CLI's
     ``--prove``): {"ok": all values proven, "values": {name: {"claimed", "proven", "ok"}},
-    "working_digits", "method", "python_flint", "seconds"}."""
+    "working_digits", "method", "python_flint"}; no run time, so a rerun reproduces it."""
     _need_flint()
-    t0 = time.perf_counter()
     out, enc = _certify(result, doc, drag, None, 3)
     return {"ok": all(o["ok"] for o in out.values()), "values": out,
             "working_digits": enc.dps,
             "method": "arb/acb balls: Krawczyk test on (Re D, Im D) = 0, acb_mat boundary solves, "
                       "exact exponential-polynomial quadrature with bounded moments",
-            "python_flint": getattr(flint, "__version__", "?"),
-            "seconds": round(time.perf_counter() - t0, 3)}
+            "python_flint": getattr(flint, "__version__", "?")}
 
 
 def _matches(ball, entry, n):

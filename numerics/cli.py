@@ -1,10 +1,13 @@
-"""Command line: ``python -m derivation {derive,coefficients,all}``.
+"""Command line of the numerics stage: ``python -m numerics {coefficients,drag-table}``.
 
 ``coefficients`` prints Fc, omega and the coefficients of eq. (amplitude shear), each with only
-its verified digits, and writes ``<out>/coefficients.json`` (docs/ARCHITECTURE.md) atomically.
-A rerun with equal inputs (integrands sha256, digits, drag, subset, route, code hash) is served
-from ``<out>/cache/`` and recomputes nothing.  Bad input: one line on stderr, exit status 2,
-nothing written.  Imports stay light (no SymPy) on this path.
+its verified digits.  It writes ``<out>/coefficients.json`` (docs/ARCHITECTURE.md) atomically
+only when asked: ``--out DIR`` for a side request, ``--main-job`` for the tracked
+``generated/coefficients.json`` (what ``make derive`` runs); a side request never writes the
+tracked folder.  A rerun with equal inputs (integrands sha256, digits, drag, subset, route, code
+hash) is served from the cache (``<out>/cache/``, default ``generated/cache/``) and recomputes
+nothing.  Bad input: one line on stderr, exit status 2, nothing written.  Imports stay light (no
+SymPy) on this path.  (``python -m derivation coefficients ...`` is the old spelling.)
 """
 from __future__ import annotations
 
@@ -13,9 +16,10 @@ import json
 import platform
 import sys
 import time
+from fractions import Fraction
 from pathlib import Path
 
-from . import artifacts
+import artifacts
 from .coefficients import MAX_DIGITS
 
 KNOWN = ("Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp")
@@ -42,10 +46,9 @@ def _digits(text):
 
 
 def _parser():
-    p = _Parser(prog="python -m derivation", description=__doc__.splitlines()[0])
+    p = _Parser(prog="python -m numerics", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command")
-    for name, help_ in (("coefficients", "compute the coefficients with verified digits"),
-                        ("all", "run the derivation, then the coefficients")):
+    for name, help_ in (("coefficients", "compute the coefficients with verified digits"),):
         c = sub.add_parser(name, help=help_)
         c.add_argument("--digits", default="15", help="verified significant digits (default 15)")
         c.add_argument("--only", default=None,
@@ -56,11 +59,14 @@ def _parser():
                        help="integrands JSON (default generated/integrands.json) or 'reference'")
         c.add_argument("--route", choices=("closed", "quad"), default="closed",
                        help="closed-form exponential quadrature (default) or mpmath.quad")
-        c.add_argument("--out", default=None, help="output folder (default generated/)")
+        c.add_argument("--out", default=None,
+                       help="folder to write coefficients.json into (default: none; the result "
+                            "is printed and cached)")
+        c.add_argument("--main-job", action="store_true",
+                       help="write the tracked generated/coefficients.json (what make derive runs)")
         c.add_argument("--json", action="store_true", help="print the JSON document instead of a table")
         c.add_argument("--prove", action="store_true",
                        help="prove the verified digits with ball arithmetic (python-flint)")
-    sub.add_parser("derive", help="symbolic derivation (writes generated/integrands.json)", add_help=False)
     d = sub.add_parser("drag-table", help="markdown table of the coefficients against the drag c")
     d.add_argument("--drags", default="0,0.3,0.5", help="comma-separated drag values c")
     d.add_argument("--digits", default="12", help="verified digits per value (default 12)")
@@ -72,13 +78,13 @@ def _parser():
 def _load_integrands(spec):
     from . import trees
     if spec == "reference":
-        from .reference import DOCUMENT
+        from crosscheck.appendix_integrands import DOCUMENT
         return DOCUMENT, "reference", artifacts.sha256_bytes(trees.dumps(DOCUMENT).encode())
     path = Path(spec) if spec else INTEGRANDS
     if not path.exists():
         if spec:
             raise UsageError(f"integrands file not found: {path}")
-        raise UsageError(f"{path} does not exist: run `python -m derivation derive` first "
+        raise UsageError(f"{path} does not exist: run `make derive` first "
                          "(or pass --integrands reference for the hand-typed appendix forms)")
     try:
         doc = trees.load(path)
@@ -122,14 +128,32 @@ def _request(args):
         names = resolve_request(doc, wanted, drag, args.shear_free)
     except ValueError as exc:
         raise UsageError(f"{source}: {exc}") from None
-    out = Path(args.out) if args.out else artifacts.GENERATED
+    if args.main_job and args.out:
+        raise UsageError("--main-job writes generated/; it takes no --out")
+    if args.main_job and (wanted is not None or args.shear_free or args.route != "closed"
+                          or args.integrands is not None or drag != Fraction(1, 2)):
+        raise UsageError("--main-job is the full set from the derived integrands at drag 1/2 "
+                         "(closed route); a variant is a side request: use --out DIR or --json")
+    if args.main_job:
+        out = artifacts.GENERATED
+    elif args.out:
+        try:
+            out = artifacts.check_side_output(args.out)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        if out.exists() and not out.is_dir():
+            raise UsageError(f"--out {out} exists and is not a folder")
+    else:
+        out = None
     return {"digits": digits, "drag": drag, "doc": doc, "source": source, "sha": sha,
             "names": names, "only": sorted(set(names)) if wanted is not None else None,
             "shear_free": bool(args.shear_free), "route": args.route, "out": out}
 
 
 def _code_hash():
-    from . import coefficients, deflection, expoly, linear, reference, trees
+    from crosscheck import appendix_integrands as reference
+
+    from . import coefficients, deflection, expoly, linear, trees
     # balls.py by path: the proof code is part of what a --prove result depends on, and
     # importing it needs python-flint, which a plain run does not
     return artifacts.source_hash(expoly, trees, coefficients, linear, deflection, reference,
@@ -152,7 +176,7 @@ def _document(req, result, code):
     inputs = {"digits": req["digits"], "drag": str(req["drag"]), "only": req["only"],
               "shear_free": req["shear_free"], "route": req["route"],
               "integrands": req["source"], "integrands_sha256": req["sha"]}
-    method = ("closed form: exact exponential-polynomial quadrature (derivation/expoly.py)"
+    method = ("closed form: exact exponential-polynomial quadrature (numerics/expoly.py)"
               if req["route"] == "closed" else "mpmath.quad (Gauss-Legendre, chained cumulative "
               "integrals for variable limits)")
     return {
@@ -169,13 +193,11 @@ def _document(req, result, code):
             "method": method,
             "versions": _versions(),
             "code_sha256": code,
-            "seconds": round(result.seconds, 4),
-            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         },
     }
 
 
-def _print_table(doc, cached_path=None, stream=None):
+def _print_table(doc, cached_path=None, stream=None, seconds=None):
     stream = stream or sys.stdout
     wp = doc["provenance"]["working_precisions"]
     order = [k for k in KNOWN if k in doc["values"]]
@@ -193,8 +215,8 @@ def _print_table(doc, cached_path=None, stream=None):
         stream.write(f"{line}   [{n} digits verified: dps {wp[0]} vs {wp[1]}]\n")
     if cached_path:
         stream.write(f"(cached: {cached_path}; nothing recomputed)\n")
-    else:
-        stream.write(f"({doc['provenance']['seconds']:.3f} s)\n")
+    elif seconds is not None:
+        stream.write(f"({seconds:.3f} s)\n")
 
 
 def coefficients_main(args):
@@ -205,10 +227,13 @@ def coefficients_main(args):
                   "only": req["only"], "shear_free": req["shear_free"], "route": req["route"],
                   "integrands_sha256": req["sha"], "code": code, "prove": bool(args.prove)}
     key = artifacts.sha256_json(key_inputs)
-    cache_path = req["out"] / "cache" / f"coefficients-{key[:24]}.json"
+    cache_root = (req["out"] / "cache") if req["out"] is not None else artifacts.CACHE
+    cache_path = cache_root / f"coefficients-{key[:24]}.json"
     doc = artifacts.read_json(cache_path)
     cached = doc is not None
+    seconds = None
     if not cached:
+        t0 = time.perf_counter()
         result = compute(req["names"], req["digits"], req["drag"], req["doc"],
                          shear_free=req["shear_free"], route=req["route"])
         doc = _document(req, result, code)
@@ -216,21 +241,28 @@ def coefficients_main(args):
             doc["provenance"]["proof"] = _proof(result, req)
             if not doc["provenance"]["proof"]["ok"]:
                 # digits that ball arithmetic does not prove are not written anywhere
-                sys.stderr.write("error: ball arithmetic does not prove the reported digits; "
-                                 "nothing written\n")
+                sys.stderr.write("numerics: error: ball arithmetic does not prove the reported "
+                                 "digits; nothing written\n")
                 return 1
+        seconds = time.perf_counter() - t0
         artifacts.atomic_write_json(cache_path, doc)
-    artifacts.atomic_write_json(req["out"] / "coefficients.json", doc)
+    written = None
+    if req["out"] is not None:
+        written = req["out"] / "coefficients.json"
+        if not artifacts.write_if_changed(written, artifacts.json_bytes(doc)):
+            written = f"{written} (unchanged)"
     if args.json:
         sys.stdout.write(json.dumps(doc, indent=1, sort_keys=True) + "\n")
     else:
-        _print_table(doc, cache_path if cached else None)
+        _print_table(doc, cache_path if cached else None, seconds=seconds)
         proof = doc["provenance"].get("proof")
         if proof:
             least = min(v["proven"] for v in proof["values"].values())
             verdict = "every printed digit proven" if proof["ok"] else "PROOF FAILED"
             sys.stdout.write(f"(ball arithmetic, python-flint: {verdict}; at least {least} "
                              f"digits proven for every value)\n")
+    if written is not None:
+        sys.stderr.write(f"numerics: wrote {written}\n")
     return 0
 
 
@@ -284,37 +316,18 @@ def drag_table_main(args):
     return 0
 
 
-def _derive(argv):
-    try:
-        from . import derive
-    except ImportError as exc:
-        raise UsageError(f"the symbolic derivation is not available ({exc})") from None
-    rc = derive.main(list(argv))
-    return 0 if rc is None else int(rc)
-
-
 def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        if argv and argv[0] == "derive":
-            return _derive(argv[1:])
         args = _parser().parse_args(argv)
         if args.command is None:
-            raise UsageError("a command is required: derive, coefficients or all")
-        if args.command == "all":
-            _options(args)   # fail on bad options before the (slow) derivation runs
-            rc = _derive((["--shear-free"] if args.shear_free else [])
-                         + (["--out", args.out] if args.out else []))
-            if rc:
-                return rc
-            if args.integrands is None and args.out:
-                args.integrands = str(Path(args.out) / "integrands.json")
+            raise UsageError("a command is required: coefficients or drag-table")
         if args.command == "drag-table":
             return drag_table_main(args)
         return coefficients_main(args)
     except UsageError as exc:
-        sys.stderr.write(f"error: {exc}\n")
+        sys.stderr.write(f"numerics: error: {exc}\n")
         return 2
     except OSError as exc:          # e.g. an --out folder that cannot be created
-        sys.stderr.write(f"error: {exc.strerror or exc}: {exc.filename or ''}\n")
+        sys.stderr.write(f"numerics: error: {exc.strerror or exc}: {exc.filename or ''}\n")
         return 2

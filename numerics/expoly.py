@@ -15,7 +15,7 @@ one ``mp.workdps(...)`` block.
 
 The algebra is generic over the scalar type: the few scalar operations it needs (the basis value
 type, exact-zero test, conjugation, exp, summation, exact rationals, the moments J_k(m)) are methods
-of the :class:`Basis`.  :class:`Basis` does them in mpmath; :class:`derivation.balls.BallBasis`
+of the :class:`Basis`.  :class:`Basis` does them in mpmath; :class:`numerics.balls.BallBasis`
 overrides them with rigorous acb ball arithmetic, so the same ExpPoly serves both routes.
 """
 from __future__ import annotations

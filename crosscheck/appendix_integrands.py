@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from mpmath import mp
 
-from .trees import I, L, Pc, V, Vc, integral, sym, var
+from numerics.trees import I, L, Pc, V, Vc, integral, sym, var
 
 __all__ = ["DOCUMENT", "coefficient_trees", "ell_closed_form"]
 
@@ -109,7 +109,7 @@ DOCUMENT = {
     "drag": "1/2",
     "shear": True,
     "coefficients": coefficient_trees(),
-    "provenance": {"source": "derivation/reference.py: hand-typed from the paper's appendix, "
+    "provenance": {"source": "crosscheck/appendix_integrands.py: hand-typed from the paper's appendix, "
                              "eqs. (alpha beta gamma quad), (xi quad) and the Lambda definition"},
 }
 
@@ -122,7 +122,7 @@ def ell_closed_form(Fc):
 
     The trigonometric part a cos(kappa(1-s)) + b sin(kappa(1-s)) differentiates to
     (-b kappa) cos(kappa(1-s)) + (a kappa) sin(kappa(1-s)).  Used by the mpmath.quad route as a
-    field independent of the exponential form built by derivation/deflection.py.
+    field independent of the exponential form built by numerics/deflection.py.
 
     >>> with mp.workdps(20):
     ...     ell = ell_closed_form(mp.mpf(40))
