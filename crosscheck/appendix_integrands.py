@@ -1,6 +1,6 @@
 """CROSS-CHECK REFERENCE: the appendix quadratures typed by hand from the paper, as integrand trees.
 
-Transcribed from /work/shared/paper/schnitzer-shear-filament.tex, Appendix, for the paper's drag
+Transcribed from the paper (Schnitzer, shear filament), Appendix, for the paper's drag
 law (I - tt/2), i.e. c = 1/2:
 
 * Lambda = -int_0^1 conj(phi)' varphi ds                              (the Lambda definition)

@@ -1,6 +1,6 @@
 """Symbols and bookkeeping shared by the symbolic derivation (model -> expansion -> solutions).
 
-Conventions (DESIGN.md, "Symbolic bookkeeping"):
+Conventions:
 
 * ``delta`` = eps^(1/2) orders the expansion; ``c`` is the drag anisotropy of the resistive-force
   law (I - c t t) (the paper has c = 1/2) and stays symbolic.
@@ -28,11 +28,13 @@ import sympy as sp
 from sympy import Add, Derivative, Function, I, Integral, Mul, S, Subs, Symbol, expand
 from sympy.core.function import AppliedUndef
 
+import problem as _problem
+
 __all__ = [
     "s", "p", "q", "tau", "T", "Fc", "omega", "g", "chi", "c", "delta", "E",
     "W_x", "W_y", "Wc_x", "Wc_y", "dW_x", "dW_y", "dWc_x", "dWc_y",
     "W", "Wc", "dW", "dWc",
-    "varphi", "varphic", "ell", "FIELDS", "register_conjugate_pair",
+    "varphi", "varphic", "ell", "adjoint", "adjointc", "FIELDS", "register_conjugate_pair",
     "ex", "ey", "ez", "zero", "dot", "cross", "vadd", "vsub", "vscale", "vexpand", "vmap",
     "is_zero_vector", "conj", "harmonic", "harmonics", "d_tau", "d_T", "d_s", "fd", "reduce",
     "integrate", "vanishes", "w_degree",
@@ -57,13 +59,17 @@ dWc = (dWc_x, dWc_y, S.Zero)
 varphi = Function("varphi")
 varphic = Function("varphic")
 ell = Function("ell", real=True)
+#: the paper's adjoint eigenfunction phi (eq. adjoint def) and its conjugate (tree fields
+#: "adjoint", "adjoint_conj"); the secularity stage derives the problem it must solve
+adjoint = Function("adjoint")
+adjointc = Function("adjointc")
 
-#: every undefined function the derivation knows about (B2 registers the adjoint pair)
-FIELDS = {varphi, varphic, ell}
+#: every undefined function the derivation knows about
+FIELDS = {varphi, varphic, ell, adjoint, adjointc}
 
 _SYMBOL_CONJ = {I: -I, E: 1 / E, W_x: Wc_x, W_y: Wc_y, Wc_x: W_x, Wc_y: W_y,
                 dW_x: dWc_x, dW_y: dWc_y, dWc_x: dW_x, dWc_y: dW_y}
-_FUNC_CONJ = {varphi: varphic, varphic: varphi, ell: ell}
+_FUNC_CONJ = {varphi: varphic, varphic: varphi, ell: ell, adjoint: adjointc, adjointc: adjoint}
 
 # integration variables: depth 1 is p, depth 2 is q, deeper ones get fresh real names
 _BOUND_NAMES = [p, q] + [Symbol(f"p{k}", real=True) for k in range(3, 8)]
@@ -75,7 +81,8 @@ def register_conjugate_pair(f, fc, bcs=None, ode=None):
     ``ode = (rule_f, rule_fc)``, where ``rule(k, x)`` (k >= 4) returns the k-th derivative at x
     in terms of lower ones (e.g. built from ``fd``).
 
-    Used by the secularity stage for the adjoint eigenfunction.
+    Idempotent.  The fields of the theory (varphi, ell_c, the adjoint) are registered when this
+    module is built, from :mod:`problem`; this is for further fields a caller introduces.
     """
     FIELDS.add(f)
     FIELDS.add(fc)
@@ -258,27 +265,56 @@ def fd(f, k, x):
     return Subs(Derivative(f(s), (s, k)), s, x)
 
 
-def _ode_varphi(k, x, sign):
-    # varphi'''' = -Fc varphi'' - i omega varphi (eq. phi def text); sign=-1 for the conjugate
-    return -Fc * _fd_reduced(_VC[sign], k - 2, x) + sign * (-I) * omega * _fd_reduced(_VC[sign], k - 4, x)
+# The linear problems (ODE and boundary values) are read from :mod:`problem`, the one place
+# that states them: varphi (eq. phi def text), ell_c (eq. lc problem) and the adjoint phi
+# (eq. adjoint def, the statement the secularity stage checks against what it derives).
+_PARAMETERS = {"F": Fc, "lambda": I * omega, "lambda*": -I * omega}
 
 
-def _ode_ell(k, x):
-    # ell_c'''' = s - Fc ell_c'' (eq. lc problem), differentiated k - 4 times
-    src = x if k == 4 else (S.One if k == 5 else S.Zero)
-    return src - Fc * _fd_reduced(ell, k - 2, x)
+def _coef(c):
+    return _problem.value(c, _PARAMETERS, number=lambda fr: sp.Rational(fr.numerator, fr.denominator))
 
 
-_VC = {1: varphi, -1: varphic}
-_ODES = {varphi: lambda k, x: _ode_varphi(k, x, 1),
-         varphic: lambda k, x: _ode_varphi(k, x, -1),
-         ell: _ode_ell}
-# known boundary values {(derivative order, point): value} (eqs. phi def text, lc problem)
-_BCS = {
-    varphi: {(0, 0): S.Zero, (1, 0): S.Zero, (2, 1): S.Zero, (3, 1): S.Zero, (0, 1): S.One},
-    varphic: {(0, 0): S.Zero, (1, 0): S.Zero, (2, 1): S.Zero, (3, 1): S.Zero, (0, 1): S.One},
-    ell: {(0, 0): S.Zero, (1, 0): S.Zero, (2, 1): S.Zero, (3, 1): S.Zero},
-}
+def _source_derivative(source, m, x):
+    """m-th s-derivative at x of the polynomial right-hand side (ascending coefficients)."""
+    out = S.Zero
+    for i, c in enumerate(source):
+        if i >= m and c:
+            out += sp.Rational(c.numerator, c.denominator) * sp.ff(i, m) * x ** (i - m)
+    return out
+
+
+def _ode_rule(f, problem):
+    """rule(k, x): f^(k)(x), k >= order, lowered with the problem's ODE differentiated k - order
+    times, f^(n) = source - sum_(j<n) a_j f^(j) (every lower value reduced in turn)."""
+    n = problem.order
+    coefs = [(j, _coef(a)) for j, a in enumerate(problem.ode[:-1]) if a]
+
+    def rule(k, x):
+        src = _source_derivative(problem.source, k - n, sp.sympify(x))
+        return src - Add(*[a * _fd_reduced(f, j + k - n, x) for j, a in coefs])
+    return rule
+
+
+def _boundary_values(f, problem):
+    """{(k, point): value} of f from the problem's conditions (normalisation included), each
+    solved for its highest derivative."""
+    out = {}
+    for bc in problem.conditions:
+        lead = max(bc.terms, key=lambda t: t[1])
+        if lead[0] != _problem.ONE:
+            raise ValueError(f"{problem.name}: condition {bc} is not monic in its highest derivative")
+        rest = [_coef(c) * fd(f, k, bc.point) for c, k in bc.terms if k != lead[1]]
+        out[(lead[1], bc.point)] = sp.Integer(bc.value) - Add(*rest)
+    return out
+
+
+_PROBLEM_OF = {varphi: _problem.MODE, ell: _problem.DEFLECTION, adjoint: _problem.ADJOINT}
+_ODES, _BCS = {}, {}
+for _f, _prob in _PROBLEM_OF.items():
+    for _g, _pr in ((_f, _prob), (_FUNC_CONJ[_f], _problem.conjugate_problem(_prob))):
+        _ODES[_g] = _ode_rule(_g, _pr)
+        _BCS[_g] = _boundary_values(_g, _pr)
 
 
 @lru_cache(maxsize=None)

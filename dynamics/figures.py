@@ -9,7 +9,7 @@ Every figure has a builder returning its matplotlib Figure (:func:`figure`), so 
 drawn, inspected or tested without rendering the others; :func:`render` and :func:`make_all` save
 them. Legends name colours by patches and line styles by black lines (a curve changes style where
 its stability changes, so one coloured line sample could not say both), and sit outside the axes
-or in regions the tests check to be free of data.
+(tests/test_figures.py checks that no legend or inset covers plotted data).
 """
 from __future__ import annotations
 
@@ -115,7 +115,8 @@ def _projection_key(steady):
     tip the + marks."""
     return [Line2D([], [], color="0.45", lw=0.8, label="centreline, equally spaced times"),
             Line2D([], [], color="tab:blue", ls=":", lw=1.4, label="tip orbit"),
-            Line2D([], [], color="k", marker="+", ls="none", ms=5, label=f"tip of {steady} (orbit centre)")]
+            Line2D([], [], color="k", marker="+", ls="none", ms=5,
+                   label=f"tip of {steady} (orbit centre)")]
 
 
 class _Data:
@@ -514,7 +515,7 @@ BUILDERS = {"fig2a": _fig2a, "fig2b": _fig2b, "fig3": _fig3, "fig4": _fig4, "fig
 
 def figure(name, c, D=None):
     """The matplotlib Figure ``name`` (a key of :data:`BUILDERS`, e.g. "fig2a"), not saved;
-    ``D`` is a :func:`diagram` to reuse. Close it with ``plt.close(fig)``."""
+    ``D`` is a result of :func:`diagram` to reuse. Close it with ``plt.close(fig)``."""
     if name not in BUILDERS:
         raise KeyError(f"no figure {name!r}; figures: {', '.join(BUILDERS)}")
     return BUILDERS[name](c if isinstance(c, _Data) else _Data(c, D))

@@ -52,7 +52,7 @@ def _values(doc, dps):
 
 def test_structure_checks_all_pass(derived):
     assert derived.checks and all(derived.checks.values())
-    # the checks named in the brief are among them
+    # the structure checks that identify alpha, beta and the xi terms are among them
     for name in ("Wc_x W_x^2 = alpha + beta (x)", "no g^2 W_y in x component", "no g^2 W_x in y component"):
         assert derived.checks[name] is True
 

@@ -93,9 +93,10 @@ def test_verified_digits_follow_the_coefficients():
 def test_thresholds_30_digits_from_generated():
     c = load()
     v = cf.verified_thresholds(c)
-    if min(c.digits(n) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp")) >= 33:
-        for k in ("dF_par", "dF_perp", "dF_W"):
-            assert v[k].digits >= 30, (k, v[k].digits)
+    # the main job writes 50-digit coefficients, enough for 30 digits of every threshold
+    assert min(c.digits(n) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp")) >= 33
+    for k in ("dF_par", "dF_perp", "dF_W"):
+        assert v[k].digits >= 30, (k, v[k].digits)
     # closed form in double agrees with the verified value
     with mp.workdps(40):
         assert abs(mp.mpf(cf.dF_W(c)) - v["dF_W"].value) < 1e-17

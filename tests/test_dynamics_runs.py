@@ -20,7 +20,7 @@ PAPER = coefficients_document()
 
 @pytest.fixture(scope="module")
 def coeffs():
-    return load() if DEFAULT_PATH.exists() else from_dict(PAPER, "paper")
+    return load()     # the main job's committed coefficients (no fallback to printed values)
 
 
 @pytest.fixture(scope="module")

@@ -216,7 +216,9 @@ def test_eigenvalues_through_the_merging_of_the_two_leading_real_roots():
                 for z in (a, b):
                     scale = abs(mp.diff(lambda x: L.dispersion(x, F), z)) * abs(z)
                     assert abs(L.dispersion(z, F)) < mp.mpf(10) ** -12 * scale
-                if F > hi:
+                if F > hi:          # a conjugate pair above the merger, two reals below
                     assert a == mp.conj(b)
+                else:
+                    assert mp.im(a) == 0 and mp.im(b) == 0
                 seps.append(abs(a - b))
         assert 5 < seps[0] / seps[2] < 20 and 5 < seps[1] / seps[3] < 20

@@ -1,0 +1,97 @@
+"""The benchmark summaries and the README's performance table (bench/report.py).
+
+The README's table must be what ``python -m bench readme-table`` builds from the committed
+bench/results/, never numbers typed by hand; a mismatch means: run
+``python -m bench readme-table --write`` (after the benchmarks whose results changed).
+"""
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+
+from bench import report
+from bench.__main__ import MODULES, main
+
+RESULTS = report.RESULTS
+
+
+def test_readme_table_is_generated():
+    assert report.readme_current() == report.readme_table(), (
+        "README.md's performance table is not the generated one: "
+        "run `.venv/bin/python -m bench readme-table --write`")
+
+
+def test_every_module_registered_exists_and_has_results():
+    for name in MODULES:
+        assert (RESULTS.parent / f"{name}.py").exists(), name
+        assert report.summary(name) is not None, f"bench/results has no summary of {name}"
+
+
+@pytest.mark.parametrize("name", sorted(report.PARSERS))
+def test_committed_json_is_the_parsed_md(name):
+    """The JSON next to a parsed .md says what the .md says (no stale summary committed)."""
+    js = RESULTS / f"{name}.json"
+    if not (RESULTS / f"{name}.md").exists():
+        pytest.skip(f"no bench/results/{name}.md")
+    doc = json.loads(js.read_text())
+    if doc["source"] != report.PARSED.format(name=name):
+        pytest.skip(f"bench/{name}.py writes its own summary")
+    assert doc == report.summary(name)
+
+
+def test_a_module_summary_is_the_authority(tmp_path):
+    """A module that writes its own <name>.json (as new modules must) is read as written, and
+    its rows land in the README table in MODULES order."""
+    rows = [{"quantity": "full model, one period", "value": "1.5 s", "target": "< 2 s",
+             "met": True},
+            {"quantity": "full model vs amplitude equation", "value": "3e-3", "target": None,
+             "met": None}]
+    (tmp_path / "fullmodel.json").write_text(json.dumps(
+        {"name": "fullmodel", "source": "bench/fullmodel.py", "rows": rows}))
+    shutil.copy(RESULTS / "dynamics.md", tmp_path / "dynamics.md")
+    table = report.readme_table(["dynamics", "fullmodel"], results=tmp_path).splitlines()
+    assert table[-2:] == ["| full model, one period | 1.5 s | < 2 s | met |",
+                          "| full model vs amplitude equation | 3e-3 | - | - |"]
+    assert table[2].startswith("| bifurcation diagram")
+
+
+def test_bad_summary_and_changed_md_are_errors(tmp_path):
+    (tmp_path / "x.json").write_text(json.dumps(
+        {"rows": [{"quantity": "q", "value": "1", "target": "< 2", "met": None}]}))
+    with pytest.raises(report.FormatChanged):
+        report.summary("x", results=tmp_path)
+    (tmp_path / "dynamics.md").write_text("# dynamics benchmark\n\nno table any more\n")
+    with pytest.raises(report.FormatChanged):
+        report.summary("dynamics", results=tmp_path)
+
+
+def test_missed_target_is_marked():
+    rows = [report.row("a", "1 s", "< 2 s", True), report.row("b", "3 s", "< 2 s", False),
+            report.row("c", "4")]
+    assert [ln.rsplit("|", 2)[1].strip() for ln in report.targets_table(rows).splitlines()[2:]] \
+        == ["met", "MISSED", "-"]
+
+
+def test_write_readme_replaces_only_the_table(tmp_path):
+    text = "# x\n\n## Performance (a run)\n\n| old | table |\n|---|---|\n| 1 | 2 |\n\ntext after\n"
+    p = tmp_path / "README.md"
+    p.write_text(text)
+    report.write_readme(p, table="| q | m |\n|---|---|")
+    assert p.read_text() == "# x\n\n## Performance (a run)\n\n| q | m |\n|---|---|\n\ntext after\n"
+
+
+def test_runner_rejects_unknown_module(capsys):
+    assert main(["no_such_bench"]) == 2
+    assert "no benchmark named" in capsys.readouterr().err
+
+
+def test_summary_command_lists_missed(capsys):
+    assert main(["summary"]) == 0
+    out = capsys.readouterr().out
+    missed = [r for n in MODULES for r in (report.summary(n) or {"rows": []})["rows"]
+              if r["met"] is False]
+    assert ("MISSED targets:" in out) == bool(missed)
+    for r in missed:
+        assert r["quantity"] in out
