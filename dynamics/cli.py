@@ -1,21 +1,26 @@
 """Command line: ``python -m dynamics {thresholds,states,run,figures}``.
 
-* ``thresholds --G 1 [--json]``: dF_par, dF_perp, dF_W (eqs. thresholds, threshold W) with the
+* ``thresholds [--G 1] [--json]``: dF_par, dF_perp, dF_W (eqs. thresholds, threshold W) with the
   digits the coefficients support (interval propagation of their verified digits);
-* ``states --dF X --G Y [--json]``: every quasi-steady state there (amplitude vector, nu, growth
-  rates, stability);
-* ``run --dF X --G Y [--A0 ...] [--json]``: an initial-value run with the compiled kernel and the
-  attractor it reaches;
+* ``states --dF X [--G 1] [--json]``: every quasi-steady state there (amplitude vector, nu,
+  growth rates, stability, tip ellipse);
+* ``run --dF X [--G 1] [--A0 ...] [--planar] [--json]``: an initial-value run with the compiled
+  kernel; the verdict is the class of the Newton-refined, stable end state (or "undetermined");
 * ``figures [--out figures]``: the paper's Figs. 2-7 from computed data (PNG and PDF).
 
-Bad input: one line on stderr, exit status 2, nothing written.
+Global options (before or after the command): ``--coefficients FILE`` or ``--drag C``.
+``--out FILE`` (thresholds, states, run) also writes the JSON document there.
+Bad input: one line on stderr (``dynamics: error: ...``), exit status 2, nothing written;
+Ctrl-C: one line, exit status 130.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 from mpmath import mp
@@ -26,6 +31,31 @@ from . import coefficients as coef_mod
 #: level and the closed forms agree with it to 1e-12 (tests/test_dynamics.py); fewer are printed
 #: where the state is ill-conditioned (dynamics.states.state_digits)
 DOUBLE_DIGITS = 12
+PROG = "dynamics"
+#: double-precision range of the rate scale r0 = |gamma dF| + (|xi_par| + |xi_perp|) G^2: the
+#: amplitude is ~ r0^(1/2) and the cubic terms ~ r0^(3/2), which must stay far from over- and
+#: underflow (1e+-308) for the states, their growth rates and the runs
+R0_RANGE = (1e-100, 1e100)
+#: smallest shear splitting G^2 |xi_par - xi_perp| of the growth rates, relative to r0, that
+#: double precision resolves (well above the eigenvalues' sign tolerance 1e-9 ||L||, ||L|| a few r0)
+SHEAR_FLOOR = 1e-7
+
+#: what the numbers in the JSON documents mean (the same text in every command)
+CONVENTIONS = {
+    "A": "complex tip amplitude: r(s,t) - s e_z = G ell_c(s) e_x + {e^(i omega t) varphi(s) A + c.c.}"
+         " with varphi(1) = 1; A = (A_x, A_y), each given as [Re, Im]",
+    "quasi_steady": "A(t) = e^(i nu t) Abar (eq. quasi); nu is the slow frequency correction",
+    "phase_pin": "the phase of Abar is free (Goldstone mode); it is pinned as each state's "
+                 "'phase_pin' says",
+    "growth_rates": "sigma, for perturbations ~ e^(sigma t) of Abar (eq. linearised about "
+                    "quasisteady; the paper's eq. (exp ansatz) should read e^(sigma t)), each "
+                    "[Re, Im], largest real part first; 'goldstone' is the phase mode (sigma = 0)",
+    "sense": "clockwise / counter-clockwise as seen from above the wall (from +z looking down); "
+             "A = e_x + i e_y traces the tip clockwise",
+    "ellipse": "tip ellipse of e^(i omega t) A + c.c.: eccentricity sqrt(1 - (b/a)^2), semi-axes "
+               "(a, b), major-axis angle in degrees from e_x (the flow) towards e_y, in [0, 180)",
+    "inputs": "every input echoed as {'given': the text typed, 'value': the number used}",
+}
 
 
 class UsageError(Exception):
@@ -37,7 +67,11 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
+# ---------------------------------------------------------------------------------------------
+# inputs
+# ---------------------------------------------------------------------------------------------
 def _real(name, lo=None):
+    """Parser of a finite real option; keeps the text typed (echoed in the JSON)."""
     def parse(text):
         try:
             x = float(text)
@@ -46,39 +80,132 @@ def _real(name, lo=None):
         if not math.isfinite(x):
             raise UsageError(f"--{name} must be finite, got {text!r}")
         if lo is not None and x < lo:
-            raise UsageError(f"--{name} must be >= {lo}, got {text!r}")
-        return x
+            raise UsageError(f"--{name} must be >= {lo:g}, got {text!r}")
+        return Given(text, x)
     return parse
 
 
+class Given(float):
+    """A number from the command line that remembers the text it was given as."""
+
+    def __new__(cls, text, value):
+        obj = super().__new__(cls, value)
+        obj.text = text
+        return obj
+
+    def echo(self):
+        return {"given": self.text, "value": float(self)}
+
+
+def _global_options(p, suppress):
+    """--coefficients and --drag: on the main parser (real defaults) and on every command
+    (default suppressed, so that an option given before the command is not reset after it)."""
+    d = argparse.SUPPRESS if suppress else None
+    p.add_argument("--coefficients", default=d, metavar="FILE",
+                   help="coefficients JSON to use (default generated/coefficients.json)")
+    p.add_argument("--drag", default=d, metavar="C",
+                   help="drag anisotropy c of (I - c t t): use the coefficient set computed at c "
+                        "(computed by the numerics stage and cached when absent; default: the "
+                        "main job's, c = 1/2)")
+
+
 def _parser():
-    p = _Parser(prog="python -m dynamics", description=__doc__.splitlines()[0])
-    p.add_argument("--coefficients", default=None, help="coefficients JSON (default generated/)")
-    sub = p.add_subparsers(dest="command")
-    t = sub.add_parser("thresholds", help="Hopf and secondary thresholds with verified digits")
-    t.add_argument("--G", default="1", help="shear rate G (default 1)")
-    t.add_argument("--json", action="store_true")
-    s = sub.add_parser("states", help="quasi-steady states and their stability at (dF, G)")
-    s.add_argument("--dF", required=True, type=_real("dF"))
-    s.add_argument("--G", required=True, type=_real("G", 0.0))
-    s.add_argument("--json", action="store_true")
-    r = sub.add_parser("run", help="initial-value run with the compiled kernel, classified")
-    r.add_argument("--dF", required=True, type=_real("dF"))
-    r.add_argument("--G", required=True, type=_real("G", 0.0))
-    r.add_argument("--A0", default=None,
-                   help="Re A_x,Im A_x,Re A_y,Im A_y (default: small generic data)")
-    r.add_argument("--planar", action="store_true", help="default A0 with A_y = 0")
-    r.add_argument("--json", action="store_true")
-    f = sub.add_parser("figures", help="write the paper's figures (PNG and PDF)")
-    f.add_argument("--out", default=None, help="output folder (default figures/)")
+    p = _Parser(prog=f"python -m {PROG}",
+                description="The dynamics of eq. (amplitude shear) from the computed coefficients: "
+                            "thresholds, quasi-steady states, initial-value runs, figures.")
+    _global_options(p, False)
+    sub = p.add_subparsers(dest="command", parser_class=_Parser)
+
+    def command(name, help_):
+        s = sub.add_parser(name, help=help_, description=help_)
+        _global_options(s, True)
+        return s
+
+    def common(s, dF=True):
+        if dF:
+            s.add_argument("--dF", required=True, type=_real("dF"),
+                           help="distance of the follower force from its threshold, F - Fc")
+        s.add_argument("--G", default="1", type=_real("G", 0.0),
+                       help="shear rate G >= 0 (default 1)")
+        s.add_argument("--json", action="store_true", help="print the JSON document")
+        s.add_argument("--out", default=None, metavar="FILE",
+                       help="also write the JSON document to FILE (atomically)")
+
+    common(command("thresholds", "Hopf and secondary thresholds with verified digits"), dF=False)
+    common(command("states", "quasi-steady states and their stability at (dF, G)"))
+    r = command("run", "initial-value run with the compiled kernel, its attractor classified")
+    common(r)
+    r.add_argument("--A0", default=None, metavar="RE_AX,IM_AX,RE_AY,IM_AY",
+                   help="initial amplitude (default: small generic data, 5%% of the amplitude "
+                        "scale)")
+    r.add_argument("--planar", action="store_true",
+                   help="default initial data with A_y = 0 (the run stays in that plane)")
+    f = command("figures", "write the paper's figures (PNG and PDF)")
+    f.add_argument("--out", default=None, metavar="DIR", help="output folder (default figures/)")
     return p
 
 
-def _load(args):
+def _coefficients(args):
+    """The coefficient set asked for and a description of it (file, drag, digits, evidence)."""
+    if args.coefficients is not None and args.drag is not None:
+        raise UsageError("give --coefficients FILE or --drag C, not both")
     try:
-        return coef_mod.load(args.coefficients)
-    except (coef_mod.CoefficientsMissing, ValueError) as exc:
-        raise UsageError(str(exc)) from None
+        if args.drag is not None:
+            c = coef_mod.for_drag(args.drag, log=lambda line: print(f"{PROG}: {line}",
+                                                                    file=sys.stderr),
+                                  shown=_shown_path)
+        else:
+            c = coef_mod.load(args.coefficients)
+    except (coef_mod.CoefficientsMissing, ValueError, OSError) as exc:
+        raise UsageError(str(exc).replace("\n", " ")) from None
+    ev = coef_mod.evidence(c, [n for n in coef_mod.COMPLEX_NAMES if n in c.values])
+    info = {"file": _shown_path(c.source), "drag": c.drag, "digits": ev["digits"],
+            "digits_evidence": {k: ev[k] for k in ("two_precisions", "proven",
+                                                   "working_precisions")}}
+    return c, info, ev
+
+
+def _shown_path(path):
+    """A path relative to the project when it lies inside it (no machine paths in output)."""
+    try:
+        return str(Path(path).resolve().relative_to(coef_mod.ROOT))
+    except ValueError:
+        return str(path)
+
+
+def _coef_line(info):
+    return (f"coefficients: {info['file']} (drag {info['drag'] or 'not recorded'}, "
+            f"{info['digits']} digits)")
+
+
+def _check_out(out):
+    """--out FILE: a file path outside generated/ (pipeline outputs only), in an existing folder."""
+    if out is None:
+        return None
+    path = Path(out)
+    gen = (coef_mod.ROOT / "generated").resolve()
+    full = path.resolve()
+    if full == gen or gen in full.parents:
+        raise UsageError(f"--out {out}: generated/ holds only the pipeline's outputs; write elsewhere")
+    if full.is_dir():
+        raise UsageError(f"--out {out} is a folder; give a file name")
+    if not full.parent.is_dir():
+        raise UsageError(f"--out {out}: folder {path.parent} does not exist")
+    return path
+
+
+def _emit(args, doc, lines):
+    """Write the document to --out if asked (first: a failed write leaves nothing printed), then
+    print it (JSON or the human lines) and say where it was written."""
+    if args.out is not None:
+        from artifacts import atomic_write_text
+        atomic_write_text(args.out, json.dumps(doc, indent=1) + "\n")
+    if args.json:
+        print(json.dumps(doc, indent=1))
+    else:
+        print("\n".join(lines))
+    if args.out is not None:
+        print(f"{PROG}: wrote {args.out}", file=sys.stderr)
 
 
 def _fmt(x, d=DOUBLE_DIGITS):
@@ -86,21 +213,29 @@ def _fmt(x, d=DOUBLE_DIGITS):
 
 
 # ---------------------------------------------------------------------------------------------
+# thresholds
+# ---------------------------------------------------------------------------------------------
+def _mp_input(x):
+    """The number typed, at the working precision (not its double), if mpmath reads the text."""
+    try:
+        return mp.mpf(x.text.strip())
+    except (ValueError, TypeError):
+        return mp.mpf(float(x))
+
+
 def cmd_thresholds(args):
     from . import closed_forms as cf
-    c = _load(args)
-    try:
-        G = mp.mpf(args.G) if args.G.strip() else None
-    except (ValueError, TypeError):
-        G = None
-    if G is None or not mp.isfinite(G) or G < 0:
-        raise UsageError(f"--G must be a finite number >= 0, got {args.G!r}")
+    _check_out(args.out)
+    c, info, ev = _coefficients(args)
+    c.require_shear()
     v = cf.verified_thresholds(c)
+    basis = ("digits propagated by interval arithmetic (mpmath iv, outward rounding) from "
+             f"{ev['text']}; each coefficient enters as an interval of one unit in its last "
+             "such digit")
     out = {}
     for k, x in v.items():
         with mp.workdps(x.digits + 20):
-            G2 = mp.mpf(args.G) ** 2
-            val = x.value * G2
+            val = x.value * _mp_input(args.G) ** 2
             if x.digits == 0:
                 shown = "(no digit verified)"
             else:
@@ -108,13 +243,48 @@ def cmd_thresholds(args):
             out[k] = {"value": shown, "over_G2": str(x) if x.digits else shown, "digits": x.digits}
     labels = {"dF_par": "dF_par", "dF_perp": "dF_perp", "dF_W": "dF_W",
               "dF_W_minus_dF_par": "dF_W - dF_par"}
-    if args.json:
-        print(json.dumps({"G": args.G, "coefficients": c.source, "thresholds": out}, indent=1))
-    else:
-        print(f"G = {args.G}   (coefficients: {c.source})")
-        for k, o in out.items():
-            print(f"{labels[k]:<14} = {o['value']}   [{o['digits']} digits verified]")
+    doc = {"command": "thresholds", "inputs": {"G": args.G.echo()}, "coefficients": info,
+           "meaning": {"value": "the threshold dF at this G (decimal string of its verified "
+                                "digits)", "over_G2": "the same divided by G^2",
+                       "dF_par": "eq. (thresholds a)", "dF_perp": "eq. (thresholds b)",
+                       "dF_W": "eq. (threshold W)"},
+           "digits_basis": basis, "thresholds": out}
+    lines = [f"G = {args.G.text}   ({_coef_line(info)})"]
+    lines += [f"{labels[k]:<14} = {o['value']}   [{o['digits']} digits verified]"
+              for k, o in out.items()]
+    lines.append(f"({basis})")
+    _emit(args, doc, lines)
     return 0
+
+
+# ---------------------------------------------------------------------------------------------
+# states
+# ---------------------------------------------------------------------------------------------
+def _check_scale(c, dF, G):
+    """Refuse (dF, G) outside what double precision can do, and the degenerate dF = G = 0."""
+    if dF == 0 and G == 0:
+        raise UsageError("at dF = G = 0 the amplitude equation has no linear part: steady "
+                         "deflection is degenerate (every growth rate is 0), no other state "
+                         "exists and no time scale is set; choose dF or G != 0")
+    c.require_shear()
+    # in Python floats, which overflow to inf without a warning
+    r0 = abs(complex(c.gamma)) * abs(float(dF)) + \
+        (abs(complex(c.xi_par)) + abs(complex(c.xi_perp))) * float(G) * float(G)
+    lo, hi = R0_RANGE
+    if not (lo <= r0 <= hi):
+        raise UsageError(f"dF = {dF.text}, G = {G.text} is outside the double-precision range: "
+                         f"the rate scale |gamma dF| + (|xi_par| + |xi_perp|) G^2 = {r0:.3g} must "
+                         f"lie in [{lo:g}, {hi:g}]")
+    # the shear splits the rotation about e_z (neutral without shear) by a rate ~ G^2 |xi_par -
+    # xi_perp|; below the rounding of the eigenvalues (~1e-9 |L|) its sign, and so stability, is
+    # noise: refuse a shear whose splitting is below SHEAR_FLOOR r0
+    split = abs(complex(c.xi_perp) - complex(c.xi_par))
+    if G > 0 and G * G * split < SHEAR_FLOOR * r0:
+        g_min = math.sqrt(SHEAR_FLOOR * abs(complex(c.gamma)) * abs(float(dF))
+                          / (split - SHEAR_FLOOR * (abs(complex(c.xi_par)) + abs(complex(c.xi_perp)))))
+        raise UsageError(f"G = {G.text} is too weak against dF = {dF.text} for double precision: "
+                         "the shear's effect on the growth rates is below their rounding; use "
+                         f"--G 0 (no shear) or G >= {g_min:.2g}")
 
 
 def _abs_fmt(x, quantum):
@@ -138,38 +308,6 @@ def _cfmt(z, quantum=None, d=DOUBLE_DIGITS, zero=0.0):
     return ("" if re == "0" else re) + f"{'+' if z.imag > 0 else '-'}{im}i"
 
 
-def _run_digits(att, dF, G, c):
-    """Digits of a run's end state confirmed by a second method: Newton's method on eq.
-    (amplitude steady) started from it must land on the same state (phase aligned)."""
-    from . import states as st
-    if not att.converged:
-        return 0
-    if att.name == "steady deflection":
-        return DOUBLE_DIGITS             # A = 0 exactly
-    try:
-        A, nu = st.solve(att.A, att.nu, dF, G, c)
-    except st.NoConvergence:
-        return 0
-    A = A * np.exp(1j * np.angle(np.vdot(A, att.A)))      # the phase is arbitrary: align it
-    scale = float(np.linalg.norm(att.A))
-    err = max(float(np.linalg.norm(A - att.A)) / scale, abs(nu - att.nu) / max(abs(nu), 1e-300))
-    # and never more digits than the coefficients have
-    least = min(c.digits(n) for n in ("alpha", "beta", "gamma", "xi_par", "xi_perp"))
-    err = max(err, 10.0 ** -least)
-    return int(min(DOUBLE_DIGITS, max(0, math.floor(-math.log10(max(err, 1e-300))))))
-
-
-def _rounded(obj, d=DOUBLE_DIGITS):
-    """Floats in a JSON-able tree rounded to d significant digits."""
-    if isinstance(obj, float):
-        return float(f"{obj:.{d}g}")
-    if isinstance(obj, list):
-        return [_rounded(x, d) for x in obj]
-    if isinstance(obj, dict):
-        return {k: _rounded(v, d) for k, v in obj.items()}
-    return obj
-
-
 KIND_TEXT = {"stable": "stable", "unstable": "unstable",
              "planar": "unstable; stable under perturbations parallel to its plane"}
 
@@ -185,7 +323,54 @@ def _quanta(s, d):
     return za, q
 
 
-def _state_doc(s, d):
+def _pinned(A):
+    """A with its phase pinned (the phase is free): A_y real and >= 0 when A_y != 0, else A_x;
+    and the text saying so."""
+    from . import states as st
+    if abs(A[1]) > 0:
+        return st.phase_fix(A, 1), "Im A_y = 0, Re A_y > 0"
+    if abs(A[0]) > 0:
+        return st.phase_fix(A, 0), "Im A_x = 0, Re A_x > 0"
+    return A, None
+
+
+def _ellipse_doc(A, d):
+    """Eccentricity, semi-axes and major-axis angle of the tip ellipse (dynamics.ellipse), to d
+    digits; a circle to those digits (4|A.A|/a^2 < 10^-d) has eccentricity 0 and no angle."""
+    from . import ellipse as el
+    if not np.any(A):
+        return None
+    a, b = (float(x) for x in el.semi_axes(A))
+    e2 = 4 * abs(complex(el.dot(A))) / a ** 2
+    if e2 < 10.0 ** -d:
+        return {"eccentricity": 0.0, "semi_axes": [float(_fmt(a, d)), float(_fmt(a, d))],
+                "major_axis_angle_deg": None}
+    return {"eccentricity": float(_fmt(float(el.eccentricity(A)), d)),
+            "semi_axes": [float(_fmt(a, d)), float(_fmt(b, d)) if b > 1e-12 * a else 0.0],
+            "major_axis_angle_deg": float(_fmt(float(np.degrees(el.major_axis_angle(A))),
+                                               max(d - 2, 1)))}
+
+
+def _marginal(s, c):
+    """True if a growth rate other than a symmetry mode (the Goldstone mode; without shear also
+    the rotation about e_z) is zero to rounding: the state sits on a threshold, and "stable"
+    would overstate what the linearisation shows.  For a planar state the rates within its plane
+    count too (they decide the kind 'planar')."""
+    from . import runs
+    A = s.A
+    plane = "A_y = 0" if abs(A[1]) == 0 else ("A_x = 0" if abs(A[0]) == 0 else None)
+    blocks = [None] + ([plane] if plane else [])
+    tol = s.stability.tol
+    return any(bool(np.any(np.abs(runs.growth_rates(A, s.nu, s.dF, s.G, c, b)[0].real) <= tol))
+               for b in blocks)
+
+
+MARGINAL_TEXT = "marginal: a growth rate is zero to rounding (on a threshold)"
+
+
+def _state_doc(s, c, d, limit=None):
+    from . import states as st
+    A, pin = _pinned(s.A)
     za, q = _quanta(s, d)
 
     def amp(x):
@@ -195,47 +380,75 @@ def _state_doc(s, d):
         return float(_abs_fmt(x, q))
 
     doc = s.as_dict()
-    doc.update(A=[[amp(z.real), amp(z.imag)] for z in s.A], nu=rate(s.nu),
+    doc.update(A=[[amp(z.real), amp(z.imag)] for z in A], nu=rate(s.nu),
                growth_rates=[[rate(z.real), rate(z.imag)] for z in s.stability.eigenvalues],
-               digits=d, rate_precision=q)
+               digits=d, rate_precision=q, phase_pin=pin, ellipse=_ellipse_doc(A, d),
+               marginal=_marginal(s, c))
+    if limit is not None:
+        doc["digits_limited_by"] = st.LIMITS[limit]
     if doc["goldstone"] is not None:
         g = s.stability.goldstone
         doc["goldstone"] = [rate(g.real), rate(g.imag)]
     return doc
 
 
+def _state_lines(s, c, d, limit=None):
+    """Human lines of one state."""
+    A, _ = _pinned(s.A)
+    za, q = _quanta(s, d)
+    lines = [f"\n{s.name}: {KIND_TEXT[s.stability.kind]}"
+             + (f"; {MARGINAL_TEXT}" if _marginal(s, c) else ""),
+             f"  A     = ({', '.join(_cfmt(z, d=d, zero=za) for z in A)})"
+             f"   [{d} significant digits{', limited by ' + limit if limit else ''}]",
+             f"  nu    = {_abs_fmt(s.nu, q)}   [to +-{q:.0e}]",
+             f"  sigma = {', '.join(_cfmt(z, q) for z in s.stability.eigenvalues)}"
+             f"   [to +-{q:.0e}; perturbations ~ e^(sigma t)]"]
+    e = _ellipse_doc(A, d)
+    if e is not None:
+        ang = e["major_axis_angle_deg"]
+        lines.append(f"  tip ellipse: eccentricity {e['eccentricity']:.{min(d, 6)}g}"
+                     + ("" if ang is None else f", major axis at {ang:.{min(d - 2, 4) if d > 2 else 1}g} deg from e_x"))
+    return lines
+
+
+STATES_BASIS = ("double-precision Newton solution of eq. (amplitude steady); digits = those "
+                "left by the state's sensitivity to the coefficients (re-solved with them "
+                "perturbed by 1e-9) times the coefficients' error, and by the Newton floor "
+                "(restart scatter), at most 12; 'digits_limited_by' says which decided")
+
+
 def cmd_states(args):
     from . import states as st
-    c = _load(args)
-    res = st.states_at(c, args.dF, args.G)
-    digits = st.state_digits(c, args.dF, args.G, res, max_digits=DOUBLE_DIGITS)
-    if args.json:
-        doc = {"dF": args.dF, "G": args.G, "coefficients": c.source,
-               "states": [_state_doc(s, digits[s.name]) for s in res],
-               "unresolved": list(res.unresolved)}
-        print(json.dumps(doc, indent=1))
-        return 0
-    print(f"dF = {args.dF:g}, G = {args.G:g}, dF/G^2 = "
-          f"{args.dF / args.G ** 2 if args.G else float('inf'):.6g}   (double precision)")
+    _check_out(args.out)
+    c, info, _ = _coefficients(args)
+    _check_scale(c, args.dF, args.G)
+    dF, G = float(args.dF), float(args.G)
+    res = st.states_at(c, dF, G)
+    report = st.state_digit_report(c, dF, G, res, max_digits=DOUBLE_DIGITS)
+    doc = {"command": "states", "inputs": {"dF": args.dF.echo(), "G": args.G.echo()},
+           "coefficients": info, "conventions": CONVENTIONS, "digits_basis": STATES_BASIS,
+           "states": [_state_doc(s, c, *report[s.name]) for s in res],
+           "unresolved": list(res.unresolved)}
+    lines = [f"dF = {args.dF.text}, G = {args.G.text}, dF/G^2 = "
+             f"{dF / (G * G) if G * G > 0 else float('inf'):.6g}   (double precision; "
+             f"{_coef_line(info)})"]
     for s in res:
-        d = digits[s.name]
-        za, q = _quanta(s, d)
-        print(f"\n{s.name}: {KIND_TEXT[s.stability.kind]}")
-        print(f"  A     = ({', '.join(_cfmt(z, d=d, zero=za) for z in s.A)})"
-              f"   [{d} significant digits]")
-        print(f"  nu    = {_abs_fmt(s.nu, q)}   [to +-{q:.0e}]")
-        print(f"  sigma = {', '.join(_cfmt(z, q) for z in s.stability.eigenvalues)}"
-              f"   [to +-{q:.0e}]")
+        lines += _state_lines(s, c, *report[s.name])
     for name in res.unresolved:
-        print(f"\n{name}: exists here, but too close to its birth to be resolved in double "
-              "precision (no digit verified)")
+        lines.append(f"\n{name}: exists here, but too close to its birth to be resolved in "
+                     "double precision (no digit verified)")
+    lines.append(f"\n(digits: {STATES_BASIS}; sense seen from above the wall)")
+    _emit(args, doc, lines)
     return 0
 
 
-def cmd_run(args):
+# ---------------------------------------------------------------------------------------------
+# run
+# ---------------------------------------------------------------------------------------------
+def _initial(args, c):
+    """A0 from --A0, or the default: 5% of the amplitude scale, generic (or planar) direction."""
     from . import runs
     from . import states as st
-    c = _load(args)
     if args.A0 is not None:
         try:
             y = [float(v) for v in args.A0.split(",")]
@@ -243,60 +456,143 @@ def cmd_run(args):
             raise UsageError(f"--A0 must be four comma-separated numbers, got {args.A0!r}") from None
         if len(y) != 4 or not all(math.isfinite(v) for v in y):
             raise UsageError(f"--A0 must be four finite comma-separated numbers, got {args.A0!r}")
-        A0 = st.to_complex(np.array(y))
-    else:
-        _, a0 = runs.scales(c, args.dF, args.G)
-        A0 = 0.05 * a0 * np.array([1 + 0.3j, 0 if args.planar else 0.4 - 0.7j])
+        if args.planar:
+            raise UsageError("--planar chooses the default initial data; it takes no --A0")
+        _, a0 = runs.scales(c, float(args.dF), float(args.G))
+        n = math.hypot(*y)
+        if n == 0:
+            raise UsageError("--A0 0,0,0,0 is the steady-deflection state itself, which a run "
+                             "never leaves; give a nonzero A0")
+        if not 1e-100 <= n / a0 <= 1e50:
+            raise UsageError(f"--A0 has |A0| = {n:.3g}, outside the double-precision range "
+                             f"[1e-100, 1e50] times the amplitude scale a0 = {a0:.3g}")
+        return st.to_complex(np.array(y)), {"given": args.A0, "value": y}
+    A0 = runs.default_initial(c, float(args.dF), float(args.G), args.planar)
+    return A0, {"given": None, "value": [float(x) for x in st.to_real(A0)]}
+
+
+RUN_BASIS = ("the run only picks the state: its end point is refined by Newton's method on eq. "
+             "(amplitude steady); the refined state's digits are counted as for 'states' "
+             "(sensitivity to the coefficients' error, Newton floor), at most 12")
+
+
+def verdict(c, dF, G, A0, kernel=None):
+    """The run behind ``run``: (Verdict, refined State or None, digits, limit); the acceptance
+    tests call it in process."""
+    from . import runs
+    from . import states as st
+    v, _ = runs.run(c, A0, dF, G, kernel=kernel)
+    if not v.converged or not np.all(np.isfinite(v.A)):
+        return v, None, 0, None
+    s = st.make_state(v.name, v.A, v.nu, dF, G, c)
+    d, limit = st.refined_digit_report(c, s, max_digits=DOUBLE_DIGITS)
+    return v, s, d, limit
+
+
+def cmd_run(args):
+    from . import runs
+    _check_out(args.out)
+    c, info, _ = _coefficients(args)
+    _check_scale(c, args.dF, args.G)
+    dF, G = float(args.dF), float(args.G)
+    A0, a0_echo = _initial(args, c)
     try:
         kernel = runs.default_kernel()
     except FileNotFoundError as exc:        # no generated amplitude equation yet
         raise UsageError(str(exc).replace("\n", " ")) from None
-    att, t = runs.run(c, A0, args.dF, args.G, kernel=kernel)
-    d = _run_digits(att, args.dF, args.G, c)
-    if att.name == "steady deflection" and att.converged:
-        # the attractor is A = 0 exactly; the run's end state is only a point of the transient
-        att.A, att.nu = np.zeros(2, complex), 0.0
-    if args.json:
-        print(json.dumps(_rounded({"dF": args.dF, "G": args.G, "t": t, "digits": d,
-                                   **att.as_dict()}, max(d, 1)), indent=1))
+    v, s, d, limit = verdict(c, dF, G, A0, kernel)
+    r0, _ = runs.scales(c, dF, G)
+    slow = float(np.max(v.rates.real)) if v.rates.size else None
+    if s is not None and slow is not None and math.isfinite(slow):
+        slow = float(_abs_fmt(slow, _quanta(s, d)[1]))      # no more digits than the state's
     else:
-        print(f"attractor: {att.name}{'' if att.converged else ' (not converged)'} at t = {t:.4g}")
-        if not np.any(att.A):
-            print("  A  = 0   nu = 0   (exact: the steady-deflection state)")
-            return 0
-        # d digits relative to |A|: each part shows the digits it has at that absolute quantum
-        scale = float(np.linalg.norm(att.A))
+        slow = None
 
-        def part(x):
-            n = d + int(np.floor(np.log10(abs(x) / scale))) + 1 if x else 0
-            return f"{x:.{n}g}" if n >= 1 else "0"
-        A = ", ".join(f"{part(z.real)}{'-' if z.imag < 0 else '+'}{part(abs(z.imag))}i"
-                      for z in att.A)
-        print(f"  A  = ({A})   nu = {att.nu:.{max(d, 1)}g}   [{d} digits verified relative to |A|: "
-              "end state of the run against Newton on eq. (amplitude steady)]")
+    def shown(x, n=7):
+        # a point of the trajectory or a time: diagnostics, shown to a few digits
+        return float(f"{x:.{n}g}")
+    doc = {"command": "run",
+           "inputs": {"dF": args.dF.echo(), "G": args.G.echo(), "A0": a0_echo,
+                      "planar": args.planar},
+           "coefficients": info, "conventions": CONVENTIONS,
+           "attractor": v.name, "converged": v.converged, "reason": v.reason,
+           "stable_within": (f"the invariant plane {v.plane}" if v.plane else
+                             "all perturbations") if v.converged else None,
+           "state": None if s is None else _state_doc(s, c, d, limit),
+           "digits": d, "digits_basis": RUN_BASIS,
+           "largest_growth_rate": slow,
+           "run": {"t": shown(v.t), "t_budget": shown(v.t_budget), "t_cap": shown(v.t_cap),
+                   "rate_scale_r0": shown(r0),
+                   "A_end": [[shown(z.real), shown(z.imag)] for z in v.A_end]
+                   if np.all(np.isfinite(v.A_end)) else None,
+                   "distance_to_state": shown(v.distance, 2) if math.isfinite(v.distance) else None,
+                   "meaning": "largest_growth_rate (above): the refined state's largest growth "
+                              "rate besides its symmetry (Goldstone) modes, within the invariant "
+                              "plane for a planar run; t in the time of eq. (amplitude shear); "
+                              "the budget grows like "
+                              "1/|slowest growth rate| of the nearby state, up to t_cap; "
+                              "A_end: the run's end point (a point of the trajectory, not a "
+                              "verified state; 7 digits shown); distance = min over the phase of "
+                              "|A_end - A| / |A| (|A_end| / a0 for steady deflection)"}}
+    lines = [f"dF = {args.dF.text}, G = {args.G.text}   ({_coef_line(info)})",
+             f"attractor: {v.name}, converged: {'true' if v.converged else 'false'}"
+             f"   (t = {v.t:.4g}, budget {v.t_budget:.3g}, cap {v.t_cap:.3g})",
+             f"  {v.reason}"]
+    if s is not None:
+        if not np.any(s.A):
+            lines.append("  A  = 0   nu = 0   (exact: the steady-deflection state)")
+        else:
+            lines += _state_lines(s, c, d, limit)[1:]
+        lines.append(f"  (digits: {RUN_BASIS})")
+    _emit(args, doc, lines)
     return 0
 
 
 def cmd_figures(args):
     from . import figures
-    c = _load(args)
+    c, info, _ = _coefficients(args)
+    print(_coef_line(info))
     for path in figures.make_all(c, args.out):
-        print(path)
+        print(f"{PROG}: wrote {path}")
     return 0
 
 
+# ---------------------------------------------------------------------------------------------
+def _error(message):
+    print(f"{PROG}: error: {message}".splitlines()[0], file=sys.stderr)
+    return 2
+
+
 def main(argv=None):
+    """Entry point; returns the exit status (0, 2 for bad input, 130 for Ctrl-C)."""
+    command = None
     try:
         args = _parser().parse_args(argv)
-        if args.command is None:
+        command = args.command
+        if command is None:
             raise UsageError("a command is needed: thresholds, states, run or figures")
-        return {"thresholds": cmd_thresholds, "states": cmd_states, "run": cmd_run,
-                "figures": cmd_figures}[args.command](args)
+        run = {"thresholds": cmd_thresholds, "states": cmd_states, "run": cmd_run,
+               "figures": cmd_figures}[command]
+        if command == "figures":       # plotting code of its own, with its own conventions
+            return run(args)
+        # a floating-point exception is an input the double-precision machinery cannot do:
+        # raised (and reported in one line below), never a warning on stderr
+        with np.errstate(over="raise", divide="raise", invalid="raise", under="ignore"):
+            return run(args)
     except UsageError as exc:
-        print(f"python -m dynamics: {exc}", file=sys.stderr)
-        return 2
+        return _error(str(exc))
+    except BrokenPipeError:
+        # the reader of stdout went away (e.g. `| head`): nothing more to say to anyone
+        sys.stdout = open(os.devnull, "w")
+        return 141
+    except KeyboardInterrupt:
+        done = ("figures finished before it are complete, no partial file"
+                if command == "figures" else "nothing written")
+        print(f"{PROG}: interrupted; {done}", file=sys.stderr)
+        return 130
+    except FloatingPointError as exc:
+        return _error(f"these inputs exceed double precision ({exc})")
     except (ArithmeticError, ValueError, np.linalg.LinAlgError, RuntimeError, OSError) as exc:
-        # NoConvergence, IntegrationError, overflow or a folder that cannot be written: inputs
-        # outside what the double-precision machinery can do, reported in one line
-        print(f"python -m dynamics: {type(exc).__name__}: {exc}".splitlines()[0], file=sys.stderr)
-        return 2
+        # Newton without convergence, a failed integration or an unwritable folder: reported
+        # in one line, in words (the message, not the exception's class)
+        return _error(str(exc) or "the computation failed at these inputs")

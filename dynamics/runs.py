@@ -1,9 +1,9 @@
 """Initial-value runs of eq. (amplitude shear) with the compiled kernel, and attractor classification.
 
 The kernel (``codegen.kernel.Kernel``, docs/ARCHITECTURE.md) integrates y = (Re A_x, Im A_x,
-Re A_y, Im A_y) with parameters p = (alpha_r, ..., xi_perp_i, dF, G).  A run is continued in
-chunks until the state is quasi-steady (dA/dt = i nu A for some real nu, or A = 0) and is then
-classified by phase-independent invariants of the tip ellipse (Section 3.3):
+Re A_y, Im A_y) with parameters p = (alpha_r, ..., xi_perp_i, dF, G).  A quasi-steady state
+(dA/dt = i nu A for some real nu, eq. quasi, or A = 0) is classified by phase-independent
+invariants of the tip ellipse (Section 3.3):
 
   |A| = 0                          steady deflection
   A x A^* = 0  (a line)            beating: longitudinal (A_y = 0), transverse (A_x = 0), other
@@ -16,8 +16,9 @@ the attractor the slowest rate tends to zero, so a residual test passes while th
 drifts.  The end point is refined by Newton's method on eq. (amplitude steady); the verdict is
 the class of the *refined* state, given only if that state is stable (every growth rate of the
 4x4 linearisation, eq. linearised about quasisteady, other than the symmetry modes has negative
-real part) and the run has come within ``tol`` of it.  The time budget grows like 1/|slowest
-rate| of the nearby state, up to a cap beyond which the verdict is "undetermined".
+real part; within the invariant plane A_y = 0 or A_x = 0 for a run confined to it) and the run
+has come within ``tol`` of it.  The time budget grows like 1/|slowest rate| of the nearby state,
+up to a cap beyond which the verdict is "undetermined".
 """
 from __future__ import annotations
 
@@ -33,14 +34,6 @@ def default_kernel(scene="full"):
     """The compiled kernel of codegen (built on first use)."""
     from codegen.kernel import Kernel
     return Kernel(scene)
-
-
-def _final(result):
-    """Last state of a kernel ``integrate`` result (a Trajectory's ``y_final``)."""
-    y = getattr(result, "y_final", None)
-    if y is None:
-        y = np.asarray(result.y)[-1]
-    return np.asarray(y, dtype=float)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -72,6 +65,13 @@ def scales(c, dF, G):
     return r0, np.sqrt(r0 / abs(complex(c.alpha) + complex(c.beta)))
 
 
+def default_initial(c, dF, G, planar=False):
+    """The default initial amplitude of a run: 5% of the amplitude scale a0 (:func:`scales`) in
+    the generic direction (1 + 0.3i, 0.4 - 0.7i), or (1 + 0.3i, 0) in the plane A_y = 0."""
+    _, a0 = scales(c, dF, G)
+    return 0.05 * a0 * np.array([1 + 0.3j, 0 if planar else 0.4 - 0.7j])
+
+
 def classify(A, dF, G, c, tol=1e-6, shape_tol=1e-4):
     """Name the state A by its shape (:func:`shape_name`); ``converged`` if it is quasi-steady to
     ``tol`` (residual |dA/dt - i nu A| / (r0 |A|)).  A test of the point A alone: a run's verdict
@@ -91,6 +91,10 @@ def classify(A, dF, G, c, tol=1e-6, shape_tol=1e-4):
 # the verdict of a run: the refined state, its stability, the time budget
 # ---------------------------------------------------------------------------------------------
 UNDETERMINED = "undetermined"
+#: shape tolerance for a Newton-refined state: its invariants (A x A^*, A . A, a component) are
+#: zero to rounding when they vanish, so a whirling state with a small but genuine A . A (e.g. at
+#: large dF/G^2, or near its birth from beating) is not mistaken for a circle or a line
+REFINED_SHAPE_TOL = 1e-9
 
 #: first time budget and cap of a run, in units of the rate scale 1/r0 (:func:`scales`): the
 #: budget grows from BASE_T to the time the nearby state's slowest rate needs, up to CAP_T
@@ -105,8 +109,7 @@ class Verdict:
     """What a run settled on.
 
     ``name``: the class of the refined state (or "undetermined"); ``converged``: the verdict is
-    decided (the refined state is stable and the run is within ``tol`` of it); ``state``: the
-    refined state (:class:`dynamics.states.State`-like: A, nu, its growth rates) or None;
+    decided (the refined state is stable and the run is within ``tol`` of it);
     ``A``, ``nu``: the refined state's (the run's end point if there is none); ``A_end``: the
     run's end point; ``distance``: |A_end - e^(i theta) A| / |A| minimised over the phase theta
     (|A_end| / a0 for steady deflection); ``rates``: growth rates sigma (e^(sigma t)) of the
@@ -127,7 +130,6 @@ class Verdict:
     t_cap: float
     plane: str | None
     reason: str
-    state: object = None
 
 
 def invariant_plane(A0):
@@ -189,7 +191,7 @@ def _aligned_distance(A_end, A):
     return float(np.linalg.norm(A_end - phase * A) / np.linalg.norm(A)), A * phase
 
 
-def nearby_state(A_end, dF, G, c, plane=None):
+def nearby_state(A_end, dF, G, c):
     """The quasi-steady state next to a run's end point, by Newton's method on eq. (amplitude
     steady) started from it (nu from the Rayleigh quotient Im(A^* . dA/dt) / |A|^2).
 
@@ -211,7 +213,7 @@ def nearby_state(A_end, dF, G, c, plane=None):
     d, A = _aligned_distance(A_end, A)
     if d >= zero[3]:
         return zero
-    return shape_name(A), A, float(nu), d
+    return shape_name(A, REFINED_SHAPE_TOL), A, float(nu), d
 
 
 def shape_name(A, shape_tol=1e-4):
@@ -231,31 +233,58 @@ def shape_name(A, shape_tol=1e-4):
 
 def judge(A_end, dF, G, c, *, plane=None, tol=1e-6):
     """Verdict on a run's end point A_end (no further integration): (name, A, nu, distance,
-    rates, margin, decided, sign_tol).
+    rates, margin, decided, sign_tol, target).
 
     Decided when the nearby state (:func:`nearby_state`) is stable -- its largest non-symmetry
-    growth rate is negative beyond the rounding of the eigenvalues (1e-9 ||L||) -- and A_end lies
-    within ``tol`` of it and inside the region where the linearisation governs: the cubic terms,
-    about 3 (|alpha| + |beta|) |A|^2 d relative, stay below a tenth of the decay rate."""
-    name, A, nu, d = nearby_state(A_end, dF, G, c, plane)
+    growth rate (``margin``) is negative beyond the rounding of the eigenvalues, 1e-9 ||L|| --
+    and A_end lies within ``target`` of it: ``tol``, and inside the region where the
+    linearisation governs, where the quadratic part of the remainder, about 3 (|alpha| + |beta|)
+    |A|^2 d relative to the perturbation, stays below a tenth of |margin| (this shrinks the target
+    near a switch, where |margin| -> 0)."""
+    name, A, nu, d = nearby_state(A_end, dF, G, c)
     rates, norm = growth_rates(A, nu, dF, G, c, plane)
     margin = float(np.max(rates.real)) if rates.size else -np.inf
     sign_tol = 1e-9 * max(norm, 1e-300)
     cubic = 3 * (abs(complex(c.alpha)) + abs(complex(c.beta)))
-    size2 = float(ellipse.norm2(A_end if name == "steady deflection" else A))
-    inside = cubic * size2 * max(d, tol if name != "steady deflection" else 1.0) <= 0.1 * abs(margin)
-    decided = margin < -sign_tol and d <= tol and inside
-    return name, A, nu, d, rates, margin, decided, sign_tol
+    if name == "steady deflection":
+        # d = |A_end| / a0: the cubic terms are cubic * |A_end|^2 against |margin|
+        inside = cubic * float(ellipse.norm2(A_end)) <= 0.1 * abs(margin)
+        target = tol if inside else 0.0
+    else:
+        target = min(tol, 0.1 * abs(margin) / (cubic * float(ellipse.norm2(A))))
+    decided = margin < -sign_tol and d <= target
+    return name, A, nu, d, rates, margin, decided, sign_tol, target
 
 
-def _budget(t, rates, d, tol, r0, budget, cap):
-    """Budget after time t: BUDGET_E e-foldings (plus ln(d/tol)) of the slowest rate of the nearby
-    state, never less than before, never more than the cap."""
+def _budget(t, rates, d, target, budget, cap):
+    """Budget after time t: BUDGET_E e-foldings plus ln(d / target) of the slowest rate of the
+    nearby state, never less than before, never more than the cap."""
     slow = float(np.min(np.abs(rates.real))) if rates.size else 0.0
     if not slow > 0:
         return cap
-    need = t + (BUDGET_E + np.log(max(d / tol, 1.0))) / slow
+    need = t + (BUDGET_E + np.log(max(d / max(target, 1e-300), 1.0))) / slow
     return min(cap, max(budget, need))
+
+
+#: components below this fraction of the largest are set to 0 between chunks: a decaying
+#: component would otherwise reach subnormal numbers, whose arithmetic is ~100x slower
+FLUSH = 1e-200
+#: decades a component may fall within one chunk before reaching subnormals (from FLUSH |A|,
+#: |A| >= 1e-100, down to 1e-308), in e-foldings of the fastest rate
+UNDERFLOW_E = 90 * np.log(10.0)
+
+
+def _flushed(y):
+    """y with components below FLUSH max|y| set to zero (see :data:`FLUSH`)."""
+    y = np.array(y, dtype=float)
+    y[np.abs(y) < FLUSH * np.max(np.abs(y), initial=0.0)] = 0.0
+    return y
+
+
+def _fastest(y, dF, G, c):
+    """Largest |Re sigma| of the Jacobian of eq. (amplitude shear) at y: the fastest decay."""
+    J = st.linearisation(st.to_complex(y), 0.0, dF, G, c)
+    return float(np.max(np.abs(np.linalg.eigvals(J).real)))
 
 
 def run(c, A0, dF, G, *, kernel=None, t_chunk=None, t_max=None, rtol=1e-10, atol=1e-14,
@@ -263,10 +292,11 @@ def run(c, A0, dF, G, *, kernel=None, t_chunk=None, t_max=None, rtol=1e-10, atol
     """Integrate from A0 at (dF, G) until a verdict (:func:`judge`) is decided or the time budget
     runs out; returns (:class:`Verdict`, elapsed time).
 
-    Time is measured in units of 1/r0 (:func:`scales`): chunks of CHUNK_T/r0 growing with the
-    elapsed time, a budget starting at BASE_T/r0 and grown by :func:`_budget` to what the nearby
-    state's slowest rate needs, capped at ``t_max`` (default CAP_T/r0).  A run that runs out of
-    budget, blows up or fails says "undetermined".
+    Time is measured in units of 1/r0 (:func:`scales`): the run is judged at times growing
+    geometrically from CHUNK_T/r0, with a budget starting at BASE_T/r0 and grown by
+    :func:`_budget` to what the nearby state's slowest rate needs, capped at ``t_max`` (default
+    CAP_T/r0).  A run that runs out of budget, sits on a neutral state (a switch of the
+    attractor), blows up or fails says "undetermined".
     """
     kernel = default_kernel() if kernel is None else kernel
     r0, a0 = scales(c, dF, G)
@@ -277,41 +307,49 @@ def run(c, A0, dF, G, *, kernel=None, t_chunk=None, t_max=None, rtol=1e-10, atol
     budget = min(BASE_T / r0, cap)
     p = c.params(dF, G)
     y = st.to_real(A0)
-    t = 0.0
+    t, neutral = 0.0, None
+
+    def verdict(name, ok, A, nu, A_end, d, rates, margin, why):
+        return Verdict(name, ok, A, nu, A_end, d, rates, margin, t, budget, cap, plane, why), t
+
     while True:
-        dt = min(max(chunk0, 0.25 * t), max(budget - t, chunk0))
-        tr = kernel.integrate(y, dt, p, rtol, atol * a0, t_eval=[dt], blowup=1e4 * a0,
-                              max_steps=10 ** 9, raise_on_error=False)
-        if tr.status < 0 or tr.status == 2 or not np.all(np.isfinite(tr.y_final)):
-            what = "blew up" if tr.status == 2 else f"failed ({tr.message})"
-            A = st.to_complex(tr.y_final) if np.all(np.isfinite(tr.y_final)) else np.full(2, np.nan)
-            return Verdict(UNDETERMINED, False, A, np.nan, A, np.nan, np.zeros(0), np.nan,
-                           t + tr.t_final, budget, cap, plane, f"the integration {what}"), t
-        y = np.asarray(tr.y_final, dtype=float)
-        t += dt
+        t_next = t + min(max(chunk0, 0.25 * t), max(budget - t, chunk0))
+        while t < t_next:
+            # one integration stretch at most UNDERFLOW_E fastest e-foldings long (see FLUSH)
+            dt = min(t_next - t, max(UNDERFLOW_E / max(_fastest(y, dF, G, c), 1e-300), chunk0))
+            tr = kernel.integrate(y, dt, p, rtol, atol * a0, t_eval=[dt], blowup=1e4 * a0,
+                                  max_steps=10 ** 9, raise_on_error=False)
+            if tr.status < 0 or tr.status == 2 or not np.all(np.isfinite(tr.y_final)):
+                what = "blew up" if tr.status == 2 else f"failed ({tr.message})"
+                A = (st.to_complex(tr.y_final) if np.all(np.isfinite(tr.y_final))
+                     else np.full(2, np.nan, complex))
+                t += tr.t_final
+                return verdict(UNDETERMINED, False, A, np.nan, A, np.nan, np.zeros(0), np.nan,
+                               f"the integration {what}")
+            y = _flushed(tr.y_final)
+            t += dt
         A_end = st.to_complex(y)
-        name, A, nu, d, rates, margin, decided, sign_tol = judge(A_end, dF, G, c, plane=plane,
-                                                                 tol=tol)
+        name, A, nu, d, rates, margin, decided, sign_tol, target = judge(A_end, dF, G, c,
+                                                                         plane=plane, tol=tol)
         if decided:
-            why = (f"Newton's method from the end point gives a {name} state, stable (largest "
-                   f"growth rate {margin:.3g} < 0 besides the symmetry modes"
-                   f"{'; within its invariant plane ' + plane if plane else ''}), and the run "
-                   f"is within {d:.1e} of it")
-            return Verdict(name, True, A, nu, A_end, d, rates, margin, t, budget, cap, plane,
-                           why), t
-        budget = _budget(t, rates, d, tol, r0, budget, cap)
+            return verdict(name, True, A, nu, A_end, d, rates, margin,
+                           f"Newton's method from the end point gives a {name} state, stable "
+                           f"(largest growth rate {margin:.3g} < 0 besides the symmetry modes"
+                           f"{'; within its invariant plane ' + plane if plane else ''}), and "
+                           f"the run is within {d:.1e} of it")
+        # the same state neutral to rounding at two judgements in a row: exactly on a switch
+        was_neutral, neutral = neutral, (name if abs(margin) <= sign_tol and d < 1e-2 else None)
+        if neutral is not None and neutral == was_neutral:
+            return verdict(UNDETERMINED, False, A, nu, A_end, d, rates, margin,
+                           f"the nearby {name} state is neutral to rounding (largest growth "
+                           f"rate {margin:.3g}): the run sits on a switch of the attractor")
+        budget = _budget(t, rates, d, target, budget, cap)
         if t >= budget:
-            if abs(margin) <= sign_tol:
-                why = (f"the nearby {name} state is neutral to rounding (largest growth rate "
-                       f"{margin:.3g}): on a switch of the attractor")
-            elif t >= cap:
-                why = (f"time cap {CAP_T:g}/r0 reached {d:.1e} from the nearby {name} state "
-                       f"(slowest rate {np.min(np.abs(rates.real)) if rates.size else 0:.3g}, "
-                       f"{'stable' if margin < 0 else 'unstable'})")
-            else:
-                why = f"time budget reached {d:.1e} from the nearby {name} state"
-            return Verdict(UNDETERMINED, False, A, nu, A_end, d, rates, margin, t, budget, cap,
-                           plane, why), t
+            slow = float(np.min(np.abs(rates.real))) if rates.size else 0.0
+            return verdict(UNDETERMINED, False, A, nu, A_end, d, rates, margin,
+                           f"time {'cap' if t >= cap else 'budget'} {t * r0:.3g}/r0 reached "
+                           f"{d:.1e} from the nearby {name} state ({'stable' if margin < 0 else 'unstable'}, "
+                           f"slowest rate {slow:.3g})")
 
 
 def sweep(c, A0, dF, G_values, *, kernel=None, t_end=None, rtol=1e-10, atol=1e-14, tol=1e-6):
@@ -331,6 +369,7 @@ def sweep(c, A0, dF, G_values, *, kernel=None, t_end=None, rtol=1e-10, atol=1e-1
     plane = invariant_plane(A0)
     out = []
     for y, G in zip(res.y, G_values):
-        name, A, nu, d, _, _, decided, _ = judge(st.to_complex(y), dF, G, c, plane=plane, tol=tol)
+        name, A, nu, d, _, _, decided, _, _ = judge(st.to_complex(y), dF, G, c, plane=plane,
+                                                    tol=tol)
         out.append(Attractor(name if decided else UNDETERMINED, A, nu, d, decided))
     return out

@@ -96,7 +96,7 @@ def test_states_digits_drop_near_a_hopf_point(capsys):
 def test_bad_input_one_line_exit_2(coef_file, argv, capsys):
     assert cli.main(["--coefficients", coef_file] + argv) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("python -m dynamics:")
+    assert err.count("\n") == 1 and err.startswith("dynamics: error:")
 
 
 def test_missing_coefficients_exit_2(tmp_path, capsys):

@@ -1,0 +1,364 @@
+"""Dynamics of the filament forced by an oscillatory shear near resonance.
+
+The derived amplitude equation of the oscillatory-shear scenario (generated/
+amplitude_equation_oscillatory_shear.json), in the frame rotating with the forcing A = e^(i D t) B,
+D = Omega - omega the detuning (eq. forced frame, compiled as the "forced" kernel scene):
+
+    dB/dt = alpha B*(B.B) + beta B (B*.B) + (gamma dF - i D) B + kappa G_o e_x.        (eq. forced B)
+
+B is the complex tip amplitude of the e^(i Omega t) harmonic (varphi(1) = 1): the tip moves as
+r(1, t) - e_z = B e^(i Omega t) + c.c., so a planar state B = b e_x beats with tip excursion 2|b|.
+
+* Phase-locked states are steady states of (eq. forced B): the filament moves at the forcing
+  frequency Omega.  Planar (B_y = 0, beating in the shear plane): with a = alpha + beta,
+  mu = gamma dF - i D and N = |b|^2, (a N + mu) b = -kappa G_o, hence the cubic
+
+      |a|^2 N^3 + 2 Re(conj(a) mu) N^2 + |mu|^2 N - |kappa G_o|^2 = 0,             (eq. response cubic)
+
+  whose one or three positive roots give the resonance response (folds: its double roots).
+  Non-planar locked states (B_y != 0) branch from the planar ones where these lose stability to
+  transverse perturbations; they are found by Newton's method from many starts.
+* Stability: the 4x4 Jacobian of (eq. forced B); forcing breaks the phase symmetry, so there is no
+  Goldstone mode.  Growth rates sigma are for perturbations ~ e^(sigma t).  About a planar state
+  the Jacobian splits (y -> -y symmetry) into the in-plane block dz/dt = (2 a N + mu) z + a b^2 z*
+  and the transverse block dw/dt = (beta N + mu) w + alpha b^2 w*.
+* Boundaries of the planar locking region, parametrised by N (eqs. fold, hopf, transverse): fold
+  where the cubic has a double root; in-plane Hopf where the in-plane trace 2 Re(2 a N + mu)
+  vanishes (N = -gamma_r dF / (2 a_r)) with positive determinant; transverse pitchfork where the
+  transverse determinant |beta N + mu|^2 - |alpha|^2 N^2 vanishes; transverse Hopf where its trace
+  2 Re(beta N + mu) vanishes (N = -gamma_r dF / beta_r) with positive determinant.
+* Runs: B(t) integrated by the kernel and classified: "locked" (B steady), "drifting" (B keeps
+  moving but stays bounded: A is quasi-periodic, the phase slips relative to the forcing),
+  "other" (blow-up or an integration failure).
+
+All coefficients come from the scenario's coefficients file (``load_coefficients``).
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["ForcedCoefficients", "load_coefficients", "params", "kernel", "planar_states",
+           "steady_states", "eigenvalues", "state_record", "response_curve", "fold_curve",
+           "hopf_curve", "transverse_curves", "locking_map", "run", "classify_run"]
+
+COEFFICIENTS_NAME = "coefficients_oscillatory_shear.json"
+
+
+@dataclass(frozen=True)
+class ForcedCoefficients:
+    """alpha, beta, gamma, kappa (complex doubles) and where they came from."""
+    alpha: complex
+    beta: complex
+    gamma: complex
+    kappa: complex
+    path: str = ""
+    digits: dict = field(default_factory=dict)
+
+
+def _complex(entry):
+    return complex(float(entry["re"]), float(entry.get("im") or 0.0))
+
+
+def load_coefficients(path=None) -> ForcedCoefficients:
+    """The forced equation's coefficients from generated/coefficients_oscillatory_shear.json
+    (``python -m numerics coefficients --scenario oscillatory-shear --main-job``)."""
+    import artifacts
+    path = Path(path) if path is not None else artifacts.GENERATED / COEFFICIENTS_NAME
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no oscillatory-shear coefficients; run `python -m numerics "
+                                "coefficients --scenario oscillatory-shear --main-job` first")
+    doc = json.loads(path.read_text())
+    v = doc["values"]
+    missing = [k for k in ("alpha", "beta", "gamma", "kappa") if k not in v or not v[k].get("digits")]
+    if missing:
+        raise ValueError(f"{path}: no verified value of {', '.join(missing)}")
+    return ForcedCoefficients(*(_complex(v[k]) for k in ("alpha", "beta", "gamma", "kappa")),
+                              path=str(path), digits={k: v[k]["digits"] for k in v})
+
+
+def params(c: ForcedCoefficients, dF, Go, detuning) -> np.ndarray:
+    """Kernel parameter vector (alpha_r, alpha_i, beta_r, beta_i, gamma_r, gamma_i, kappa_r,
+    kappa_i, dF, Go, detuning) (codegen.forced.LAYOUT)."""
+    z = [c.alpha, c.beta, c.gamma, c.kappa]
+    return np.array([x for w in z for x in (w.real, w.imag)] + [dF, Go, detuning], dtype=float)
+
+
+_KERNEL = {}
+
+
+def kernel():
+    """The compiled forced kernel (built on first use, then shared)."""
+    if "k" not in _KERNEL:
+        from codegen.forced import ForcedKernel
+        _KERNEL["k"] = ForcedKernel()
+    return _KERNEL["k"]
+
+
+def _state(B):
+    B = np.asarray(B, dtype=complex)
+    return np.array([B[0].real, B[0].imag, B[1].real, B[1].imag])
+
+
+def _complex_state(y):
+    y = np.asarray(y, dtype=float)
+    return np.array([y[..., 0] + 1j * y[..., 1], y[..., 2] + 1j * y[..., 3]]).T
+
+
+# ---------------------------------------------------------------------------------------------
+# planar locked states: eq. (response cubic)
+def planar_states(c: ForcedCoefficients, dF, Go, detuning):
+    """Planar locked states b (B = b e_x), from the positive roots of eq. (response cubic).
+
+    >>> c = ForcedCoefficients(-1 + 0j, 0j, 1 + 0j, 1 + 0j)
+    >>> [round(abs(b), 6) for b in planar_states(c, -1.0, 1.0, 0.0)]   # (-N - 1) b = -1: N^3 + 2N^2 + N = 1
+    [0.682328]
+    """
+    a = c.alpha + c.beta
+    mu = c.gamma * dF - 1j * detuning
+    f = c.kappa * Go
+    coeffs = [abs(a) ** 2, 2 * (np.conj(a) * mu).real, abs(mu) ** 2, -abs(f) ** 2]
+    if abs(f) == 0:
+        roots = [0.0]
+    else:
+        roots = np.roots(coeffs)
+    out = []
+    for N in sorted(r.real for r in np.atleast_1d(roots) if abs(r.imag) <= 1e-9 * (1 + abs(r)) and r.real > 0):
+        # refine N on the cubic (Newton) and recover b = -kappa G_o / (a N + mu)
+        for _ in range(3):
+            p = ((coeffs[0] * N + coeffs[1]) * N + coeffs[2]) * N + coeffs[3]
+            dp = (3 * coeffs[0] * N + 2 * coeffs[1]) * N + coeffs[2]
+            if dp != 0:
+                N -= p / dp
+        out.append(complex(-f / (a * N + mu)))
+    if abs(f) == 0:
+        out = [0j]
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# all locked states: planar ones plus Newton from many starts
+def _newton(k, Y, P, iters=60, tol=1e-13):
+    """Vectorised Newton on f(y) = 0 (the kernel's rhs and Jacobian) from the rows of Y."""
+    Y = np.array(Y, dtype=float)
+    ok = np.zeros(len(Y), dtype=bool)
+    for _ in range(iters):
+        F = k.rhs(Y, P)
+        J = k.jacobian(Y, P)
+        try:
+            dY = np.linalg.solve(J, F[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            dY = np.array([np.linalg.lstsq(j, f, rcond=None)[0] for j, f in zip(J, F)])
+        Y = Y - dY
+        scale = 1 + np.abs(Y).max(axis=1)
+        ok = np.abs(dY).max(axis=1) < tol * scale
+        bad = ~np.isfinite(Y).all(axis=1)
+        Y[bad] = 0.0
+        if ok.all():
+            break
+    F = k.rhs(Y, P)
+    # accept only true zeros of f (relative to the size of the linear and forcing terms)
+    ok &= np.abs(F).max(axis=1) <= 1e-9 * (1 + np.abs(P).max(axis=1))
+    return Y, ok
+
+
+def _dedupe(states, tol=1e-7):
+    out = []
+    for B in states:
+        if all(np.abs(B - C).max() > tol * (1 + np.abs(C).max()) for C in out):
+            out.append(B)
+    return out
+
+
+def steady_states(c: ForcedCoefficients, dF, Go, detuning, starts=48, seed=0):
+    """Every locked state found: the planar ones (eq. response cubic) and the non-planar ones
+    Newton converges to from ``starts`` random starts on the scale of the planar response;
+    each non-planar state comes with its mirror image B_y -> -B_y.  Complex 2-vectors."""
+    k = kernel()
+    p = params(c, dF, Go, detuning)
+    planar = [np.array([b, 0j]) for b in planar_states(c, dF, Go, detuning)]
+    scale = max([abs(B[0]) for B in planar] + [np.sqrt(abs(c.gamma.real * dF) / abs(c.beta.real) + 1e-300)])
+    rng = np.random.default_rng(seed)
+    Y0 = rng.normal(size=(starts, 4)) * scale
+    Y, ok = _newton(k, Y0, np.broadcast_to(p, (starts, len(p))).copy())
+    found = [np.array([y[0] + 1j * y[1], y[2] + 1j * y[3]]) for y, g in zip(Y, ok) if g]
+    nonplanar = []
+    for B in found:
+        if abs(B[1]) > 1e-8 * (1 + abs(B[0])):
+            nonplanar += [B, np.array([B[0], -B[1]])]
+    allB = _dedupe(planar + nonplanar)
+    return sorted(allB, key=lambda B: (abs(B[1]) > 0, abs(B[0]), B[1].real))
+
+
+def eigenvalues(c: ForcedCoefficients, B, dF, Go, detuning):
+    """Growth rates sigma (perturbations ~ e^(sigma t)) of a locked state: eigenvalues of the
+    4x4 Jacobian of eq. (forced B), sorted by decreasing real part."""
+    J = kernel().jacobian(_state(B), params(c, dF, Go, detuning))
+    ev = np.linalg.eigvals(J)
+    return ev[np.argsort(-ev.real)]
+
+
+def state_record(c, B, dF, Go, detuning) -> dict:
+    """JSON-ready description of one locked state."""
+    ev = eigenvalues(c, B, dF, Go, detuning)
+    res = kernel().rhs(_state(B), params(c, dF, Go, detuning))
+    planar = bool(abs(B[1]) <= 1e-10 * (1 + abs(B[0])))
+    return {"kind": "planar" if planar else "non-planar",
+            "B": {"x": [float(B[0].real), float(B[0].imag)], "y": [float(B[1].real), float(B[1].imag)]},
+            "abs_B": float(np.sqrt(abs(B[0]) ** 2 + abs(B[1]) ** 2)),
+            "tip_excursion_x": float(2 * abs(B[0])), "tip_excursion_y": float(2 * abs(B[1])),
+            "phase_x_rad": float(np.angle(B[0])),
+            "growth_rates": [[float(e.real), float(e.imag)] for e in ev],
+            "stable": bool(ev.real.max() < 0),
+            "residual": float(np.abs(res).max())}
+
+
+# ---------------------------------------------------------------------------------------------
+# continuation in the detuning: the planar response curve and its stability
+def _planar_blocks(c, b, dF, detuning):
+    """(in-plane, transverse) 2x2 real Jacobian blocks about the planar state b e_x."""
+    a = c.alpha + c.beta
+    mu = c.gamma * dF - 1j * detuning
+    N = abs(b) ** 2
+
+    def real_block(p, q):    # dz/dt = p z + q z*  in (Re z, Im z)
+        return np.array([[p.real + q.real, -p.imag + q.imag], [p.imag + q.imag, p.real - q.real]])
+    return real_block(2 * a * N + mu, a * b * b), real_block(c.beta * N + mu, c.alpha * b * b)
+
+
+def response_curve(c: ForcedCoefficients, dF, Go, detunings):
+    """The planar locked states along the detuning: rows (detuning, |b|, stable in plane,
+    stable transversally) for every root of eq. (response cubic); several rows at one detuning
+    between folds (hysteresis)."""
+    rows = []
+    for D in np.asarray(detunings, float):
+        for b in planar_states(c, dF, Go, D):
+            inp, tr = _planar_blocks(c, b, dF, D)
+            rows.append((D, abs(b), bool(np.linalg.eigvals(inp).real.max() < 0),
+                         bool(np.linalg.eigvals(tr).real.max() < 0)))
+    return np.array(rows, dtype=float).reshape(-1, 4)
+
+
+def _go_from_N(c, N, mu, a):
+    """G_o of the planar state with |b|^2 = N at mu (eq. response cubic solved for G_o)."""
+    return np.sqrt(N) * np.abs(a * N + mu) / abs(c.kappa)
+
+
+def fold_curve(c: ForcedCoefficients, dF, Ns):
+    """Folds of the planar branch (eq. fold): points (detuning, G_o) where the cubic has a double
+    root N, for N in ``Ns``: d/dN of the cubic, 3|a|^2 N^2 + 4 Re(conj(a) mu) N + |mu|^2 = 0, is a
+    quadratic in m_i = Im mu = gamma_i dF - D."""
+    a = c.alpha + c.beta
+    mr = (c.gamma * dF).real
+    pts = []
+    for N in np.asarray(Ns, float):
+        disc = 4 * a.imag ** 2 * N ** 2 - 3 * abs(a) ** 2 * N ** 2 - 4 * a.real * mr * N - mr ** 2
+        if disc < 0:
+            continue
+        for sgn in (-1, 1):
+            mi = -2 * a.imag * N + sgn * np.sqrt(disc)
+            D = (c.gamma * dF).imag - mi
+            pts.append((D, _go_from_N(c, N, mr + 1j * mi, a), N))
+    return np.array(pts).reshape(-1, 3)
+
+
+def hopf_curve(c: ForcedCoefficients, dF, detunings):
+    """In-plane Hopf points of the planar branch (eq. hopf): N = -gamma_r dF / (2 a_r), the G_o
+    that puts the planar state there, where the in-plane determinant is positive."""
+    a = c.alpha + c.beta
+    N = -(c.gamma * dF).real / (2 * a.real)
+    pts = []
+    if N <= 0:
+        return np.zeros((0, 2))
+    for D in np.asarray(detunings, float):
+        mu = c.gamma * dF - 1j * D
+        if abs(2 * a * N + mu) ** 2 - abs(a) ** 2 * N ** 2 > 0:
+            pts.append((D, _go_from_N(c, N, mu, a)))
+    return np.array(pts).reshape(-1, 2)
+
+
+def transverse_curves(c: ForcedCoefficients, dF, Ns, detunings):
+    """Transverse instability of the planar branch: pitchfork points (detuning, G_o) where
+    |beta N + mu| = |alpha| N (for N in ``Ns``), and Hopf points where Re(beta N + mu) = 0 with a
+    positive transverse determinant (for the ``detunings``).  Returns (pitchfork, hopf)."""
+    a = c.alpha + c.beta
+    mr = (c.gamma * dF).real
+    pf = []
+    for N in np.asarray(Ns, float):
+        disc = abs(c.alpha) ** 2 * N ** 2 - (c.beta.real * N + mr) ** 2
+        if disc < 0:
+            continue
+        for sgn in (-1, 1):
+            mi = -c.beta.imag * N + sgn * np.sqrt(disc)
+            pf.append(((c.gamma * dF).imag - mi, _go_from_N(c, N, mr + 1j * mi, a)))
+    hp = []
+    NT = -mr / c.beta.real
+    if NT > 0:
+        for D in np.asarray(detunings, float):
+            mu = c.gamma * dF - 1j * D
+            if abs(c.beta * NT + mu) ** 2 - abs(c.alpha) ** 2 * NT ** 2 > 0:
+                hp.append((D, _go_from_N(c, NT, mu, a)))
+    return np.array(pf).reshape(-1, 2), np.array(hp).reshape(-1, 2)
+
+
+def locking_map(c: ForcedCoefficients, dF, detunings, Gos, starts=24):
+    """Category of the (detuning, G_o) grid: 2 a stable planar locked state exists, 1 only a
+    stable non-planar one, 0 no stable locked state (the filament drifts relative to the forcing).
+    Returns an array of shape (len(Gos), len(detunings))."""
+    k = kernel()
+    out = np.zeros((len(Gos), len(detunings)), dtype=int)
+    rng = np.random.default_rng(1)
+    for i, Go in enumerate(Gos):
+        P = np.array([params(c, dF, Go, D) for D in detunings])
+        for j, D in enumerate(detunings):
+            for b in planar_states(c, dF, Go, D):
+                inp, tr = _planar_blocks(c, b, dF, D)
+                if max(np.linalg.eigvals(inp).real.max(), np.linalg.eigvals(tr).real.max()) < 0:
+                    out[i, j] = 2
+        need = np.nonzero(out[i] == 0)[0]
+        if not len(need):
+            continue
+        scale = np.array([max([abs(b) for b in planar_states(c, dF, Go, detunings[j])] + [1e-3])
+                          for j in need])
+        Y0 = rng.normal(size=(len(need), starts, 4)) * scale[:, None, None]
+        PP = np.repeat(P[need], starts, axis=0)
+        Y, ok = _newton(k, Y0.reshape(-1, 4), PP)
+        J = k.jacobian(Y, PP)
+        stable = np.linalg.eigvals(J).real.max(axis=1) < 0
+        nonplanar = np.hypot(Y[:, 2], Y[:, 3]) > 1e-8 * (1 + np.hypot(Y[:, 0], Y[:, 1]))
+        hit = (ok & stable & nonplanar).reshape(len(need), starts).any(axis=1)
+        out[i, need[hit]] = 1
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# initial-value runs
+def classify_run(t, Y, rhs, rtol=1e-6):
+    """"locked" if B has stopped moving over the last quarter of the run (|dB/dt| < rtol |B| /
+    (run length)), "drifting" if it keeps moving but stays bounded, "other" otherwise."""
+    if not np.isfinite(Y).all():
+        return "other"
+    n = len(t)
+    tail = slice(3 * n // 4, n)
+    size = np.abs(Y[tail]).max()
+    speed = np.abs(rhs[tail]).max()
+    span = t[-1] - t[3 * n // 4]
+    if size > 0 and speed * span < rtol * size:
+        return "locked"
+    return "drifting"
+
+
+def run(c: ForcedCoefficients, dF, Go, detuning, B0, t_end, n_out=2001, rtol=1e-10, atol=1e-13):
+    """Integrate eq. (forced B) from B0 (complex 2-vector) to t_end; returns (t, B(t), verdict)."""
+    k = kernel()
+    p = params(c, dF, Go, detuning)
+    t = np.linspace(0.0, t_end, n_out)
+    tr = k.integrate(_state(B0), t_end, p, rtol=rtol, atol=atol, t_eval=t, blowup=1e3,
+                     raise_on_error=False)
+    Y = np.asarray(tr.y)
+    if tr.status not in (0,) or not np.isfinite(Y).all():
+        return t, _complex_state(Y), "other"
+    return t, _complex_state(Y), classify_run(t, Y, k.rhs(Y, p))
