@@ -3,7 +3,12 @@
 * :mod:`codegen.emit`: generated/amplitude_equation.json -> generated/kernel_<scene>.c
   (right-hand side, exact Jacobian, derived linearisation and steady residual);
 * ``codegen/dop853.c``: the hand-written DOP853 integrator template (batch, events, dense output);
-* :mod:`codegen.build`: compile the two into generated/lib/<sha256>.so (cached by content hash);
-* :mod:`codegen.kernel`: the ctypes Python API (docs/ARCHITECTURE.md, "Kernel API");
-* :mod:`codegen.reference`: 30-digit Taylor-series reference trajectories (mpmath) for checking.
+* :mod:`codegen.sources`: what the C depends on (hashes, equation layout), readable without SymPy;
+* :mod:`codegen.build`: compile the two into generated/lib/<sha256>.so (cached by the source, the
+  exact compiler command line and the compiler's identity);
+* :mod:`codegen.kernel`: the ctypes Python API (docs/ARCHITECTURE.md, "Kernel API"); loading a
+  Kernel never writes generated/ (stale C is emitted into generated/cache/codegen/ instead).
+
+The 30-digit Taylor-series reference trajectories that check the kernel are in
+``crosscheck/amplitude_equation.py`` (used by the tests, not by codegen).
 """

@@ -32,7 +32,8 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser():
     ap = _Parser(prog="python -m codegen", description="amplitude equation -> C kernels")
-    sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser, metavar="COMMAND")
+    sub = ap.add_subparsers(dest="cmd", required=True, parser_class=_Parser, metavar="COMMAND",
+                            help="emit: write the C kernels")
     e = sub.add_parser(
         "emit", help="write kernel_<scene>.c from the amplitude equation",
         description="Emit the C kernels (right-hand side, Jacobian, linearisation, steady "
@@ -75,7 +76,8 @@ def _check_out(out: Path, scenes):
 def _sigint_deferred():
     """Hold Ctrl-C while the files are written (milliseconds), so that an interrupt leaves either
     all of them or none replaced; it is raised once they are."""
-    if threading.current_thread() is not threading.main_thread():
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is signal.SIG_IGN):
         yield
         return
     caught = []

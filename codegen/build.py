@@ -31,9 +31,12 @@ LIB_DIR = artifacts.GENERATED / "lib"
 #: -15% CPU time per right-hand-side evaluation in the integrator. SLP vectorisation is off because GCC 12 vectorised the integrator differently
 #: in its two inlined copies (single trajectory, batch worker), which made them differ in the last
 #: bit; without it a batch row equals the single run bitwise, at no measured cost in speed.
+#: A call of an undeclared function is an error: a shared library may be linked with undefined
+#: symbols, so a misnamed kernel function would otherwise surface only when it is loaded.
 CFLAGS = ("-O3", "-march=native", "-std=c11", "-fPIC", "-shared", "-pthread",
           "-fno-fast-math", "-ffp-contract=fast", "-fno-tree-slp-vectorize", "-Wall",
-          "-Wno-unused-function", "-Wno-unused-variable", "-Wno-unused-const-variable")
+          "-Wno-unused-function", "-Wno-unused-variable", "-Wno-unused-const-variable",
+          "-Werror=implicit-function-declaration")
 LDLIBS = ("-lm",)
 
 #: Seconds a compilation may take (it takes about a second; a hung compiler or a full disk should
@@ -62,13 +65,16 @@ class BuildError(RuntimeError):
 def compiler() -> list:
     """The compiler command: $CC if set, else ``cc``, its program resolved to the path that runs
     (so the command hashed is the command executed); raises CompilerNotFoundError if absent."""
-    cmd = shlex.split(os.environ.get("CC", "cc")) or ["cc"]
+    return _resolved(shlex.split(os.environ.get("CC", "cc")) or ["cc"])
+
+
+def _resolved(cmd) -> list:
     path = shutil.which(cmd[0])
     if path is None:
         raise CompilerNotFoundError(
-            f"no C compiler found (looked for {cmd[0]!r} on PATH): the amplitude-equation kernel is "
-            "compiled C. Install gcc or clang, or point $CC at a compiler.")
-    return [os.path.abspath(path)] + cmd[1:]
+            f"no C compiler found (looked for {cmd[0]!r} on PATH): the amplitude-equation kernel "
+            "is compiled C. Install gcc or clang, or point $CC at a compiler.")
+    return [os.path.abspath(path)] + list(cmd[1:])
 
 
 def translation_unit(kernel_c: str) -> str:
@@ -136,9 +142,9 @@ def build_key(source: str, cmd=None, cflags=None) -> str:
     """Cache key of a library: sha256 over the source, the compiler command line actually used
     (compiler path and every flag, paths as placeholders), the compiler's identity (resolved path,
     ``--version`` banner) and the CPU model."""
-    cmd = cmd or compiler()
+    cmd = _resolved(cmd) if cmd else compiler()
     cflags = CFLAGS if cflags is None else tuple(cflags)
-    path, real, banner = compiler_identity(cmd)
+    _, real, banner = compiler_identity(cmd)
     parts = [source, "\x1f".join(compile_command(cmd, cflags)), real, banner, _cpu_model(),
              platform.machine()]
     return artifacts.sha256_bytes("\0".join(parts).encode())
@@ -200,9 +206,11 @@ def build(kernel_c: str, lib_dir=None, cflags=None, timeout=None) -> Path:
         return target
     lib_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=lib_dir, prefix=".build-") as tmp:
-        src = Path(tmp) / f"{key}.c"
+        # plain names inside the private folder: a compiler message then reads
+        # "translation_unit.c:LINE: error: ...", not a temporary path
+        src = Path(tmp) / "translation_unit.c"
         src.write_text(source)
-        out = Path(tmp) / f"{key}.so"
+        out = Path(tmp) / "kernel.so"
         _run_compiler(compile_command(cmd, cflags, src, out), timeout, tmp)
         if not out.exists():
             raise BuildError(f"compiling the kernel failed: {cmd[0]} exited 0 but wrote no library")

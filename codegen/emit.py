@@ -14,7 +14,10 @@ substituting A = e^(i nu t)(Abar + a) and keeping the part linear in a) and ``sf
 (eq. amplitude steady, the a-independent part of the same substitution). The coefficients are
 runtime parameters p = (alpha_r, alpha_i, beta_r, beta_i, gamma_r, gamma_i, xi_par_r, xi_par_i,
 xi_perp_r, xi_perp_i, dF, G), so one compiled kernel serves every precision's values, drag law and
-(dF, G).
+(dF, G). Every function is ``static inline`` and the fragment includes nothing, inside an include
+guard: besides being spliced into codegen/dop853.c, it can be #included by a C program that calls
+any subset of the functions, warning-free under -Wall -Wextra -Werror
+(tests/test_codegen_c_only.py).
 
 The srepr strings are parsed by a small whitelist evaluator (no ``eval``): only SymPy number,
 symbol and arithmetic constructors are accepted.
@@ -470,8 +473,13 @@ def emit_scene(eq: AmplitudeEquation, scene: str, command: str = "python -m code
 def render(equation=None, out_dir=None, scenes=SCENES, command="python -m codegen emit") -> dict:
     """{path: C text} of ``kernel_<scene>.c`` for each scene, in memory (nothing written)."""
     eq = load_equation(equation)
-    return {kernel_path(scene, out_dir): emit_scene(eq, scene, command=command)
-            for scene in scenes}
+    out = {}
+    for scene in scenes:
+        try:
+            out[kernel_path(scene, out_dir)] = emit_scene(eq, scene, command=command)
+        except EquationFormatError as exc:
+            raise EquationFormatError(f"{eq.path}: scene {scene}: {exc}") from None
+    return out
 
 
 def write(rendered: dict) -> list:

@@ -119,6 +119,8 @@ def kernel_source(scene: str, equation=None) -> str:
     writes generated/. With an explicit ``equation`` path the C is emitted from that file, cached
     the same way. Without any equation file the committed generated/kernel_<scene>.c is used.
     """
+    if scene in _src.EXTRA_SCENES:
+        return _src.EXTRA_SCENES[scene](equation)
     if scene not in _src.SCENES:
         raise ValueError(f"unknown scene {scene!r}; expected one of {_src.SCENES}")
     eq_path = Path(equation) if equation is not None else _src.default_equation()
@@ -162,7 +164,7 @@ def _emit_to_cache(scene, eq_path, doc, expr_sha):
     try:
         text = cached.read_text()
         if _src.c_is_from(text, expr_sha):
-            return text, str(cached)
+            return text, _shown(cached)
     except OSError:
         pass
     from . import emit as _emit     # SymPy is imported only when there is C to write
@@ -172,7 +174,15 @@ def _emit_to_cache(scene, eq_path, doc, expr_sha):
     except OSError:
         # a read-only checkout still works: the C is used from memory
         return text, "C emitted in memory (cache not writable)"
-    return text, str(cached)
+    return text, _shown(cached)
+
+
+def _shown(path: Path) -> str:
+    """``path`` relative to the project root when it lies inside it (short, machine-independent)."""
+    try:
+        return str(path.relative_to(artifacts.ROOT))
+    except ValueError:
+        return str(path)
 
 
 def _f64(a, name):

@@ -13,6 +13,9 @@ from pathlib import Path
 import artifacts
 
 SCENES = ("full", "shear_free", "planar")
+#: scenes emitted from another equation file by their own module (name -> kernel_source(equation));
+#: ``codegen.forced`` registers "forced" (the oscillatory-shear scenario) when imported
+EXTRA_SCENES: dict = {}
 
 #: The documented layout of generated/amplitude_equation.json (docs/ARCHITECTURE.md).
 SCHEMA = 1
@@ -135,4 +138,7 @@ def is_current(scene: str, equation=None, out_dir=None) -> bool:
     eq = Path(equation) if equation is not None else default_equation()
     if not path.is_file() or not eq.is_file():
         return False
-    return c_is_from(path.read_text(), expression_sha256(eq))
+    try:
+        return c_is_from(path.read_text(), expression_sha256(eq))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False        # unreadable or not ours: to be emitted again

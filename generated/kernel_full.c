@@ -5,7 +5,7 @@
  * Source:  amplitude_equation.json
  *   expression sha256: e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8  (of the two srepr strings)
  *   declared sha256:   e7744f8a67f3eb18ecc03aad1ab7e7eb509f0fbfe0b41880deb127aa2029f8d8
- * Emitter sha256:      9d2cb8674ca0e0c2bee697ea88135b507a24e9dfe3fa79578e81eec86583ddfd
+ * Emitter sha256:      6be483560c0071538076dfd5732710558b466c9d362f74ea5ba455413436d594
  *
  * Paper: Schnitzer, shear filament, section 4.2:
  *   eq. (amplitude shear)                 -> sf_rhs, sf_jacobian
