@@ -39,6 +39,9 @@ MODULES = [
     "kernel",
     "dynamics",
     "stress",
+    "fullmodel",
+    "fullmodel_time",
+    "oscillatory",
 ]
 
 

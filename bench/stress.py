@@ -22,7 +22,6 @@ from __future__ import annotations
 import math
 import sys
 import time
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -277,9 +276,11 @@ def _claimed_correct(C, res, ref_raw):
             n = v["digits"]
             if not n:
                 continue
-            if C.format_real(mp.re(ref_raw[k]), n) != v["re"]:
+            # normwise, as the values are written (numerics.coefficients.format_normwise)
+            re_, im_ = C.format_normwise(ref_raw[k], n, real="im" not in v)
+            if re_ != v["re"]:
                 bad.append(k + ".re")
-            if "im" in v and v["im"] is not None and C.format_real(mp.im(ref_raw[k]), n) != v["im"]:
+            if "im" in v and v["im"] is not None and im_ != v["im"]:
                 bad.append(k + ".im")
     return bad
 

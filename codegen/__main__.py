@@ -93,6 +93,10 @@ def _sigint_deferred():
 def _run(args, written):
     scenes = tuple(dict.fromkeys(args.scene or _sources.SCENES))
     eq = Path(args.equation) if args.equation is not None else _sources.default_equation()
+    if args.out is not None and not args.out.strip():
+        raise _UsageError("--out needs a folder name (got an empty string)")
+    if args.equation is not None and not args.equation.strip():
+        raise _UsageError("--equation needs a file name (got an empty string)")
     out = Path(args.out) if args.out is not None else None
     try:
         _sources.read_equation_document(eq)

@@ -69,7 +69,7 @@ def parse_srepr(text: str) -> sp.Expr:
     >>> parse_srepr("__import__('os')")
     Traceback (most recent call last):
     ...
-    codegen.emit.EquationFormatError: srepr: call of '__import__' is not allowed
+    codegen.sources.EquationFormatError: srepr: call of '__import__' is not allowed
     """
     try:
         tree = ast.parse(text, mode="eval")

@@ -11,10 +11,14 @@ W, W*, dW/dT and the parameters chi, g whose coefficients are quadratures. Colle
   W_x W_y Wc_y, and the three other cubic monomials of the same harmonic must vanish;
 * chi W_j gives Lambda gamma (the same for j = x, y, no chi cross-terms);
 * g^2 W_x in the x component gives -Lambda xi_par, g^2 W_y in the y component -Lambda xi_perp;
-  off-diagonal g^2 terms must vanish (they do by the symmetry about the xz plane).
+  off-diagonal g^2 terms must vanish (they do by the symmetry about the xz plane);
+* an amplitude-free monomial (the imposed flow forcing the mode directly: h P for the
+  oscillatory shear of ``derivation.scenarios``) gives Lambda kappa in the x component and must
+  be absent from the y component (the flow is along e_x): dW/dT = ... + kappa h P e_x.
 
-Then A = eps^(1/2) W, t = T/eps, dF = eps chi, G = eps^(1/2) g turns eq. (amplitude W) into
-eq. (amplitude shear), written in A_x, A_y, Ac_x, Ac_y.
+Then A = eps^(1/2) W, t = T/eps, dF = eps chi, G = eps^(1/2) g (and G_o = eps^(3/2) h, P = Ef =
+e^(i (Omega - omega) t)) turns eq. (amplitude W) into eq. (amplitude shear), written in A_x, A_y,
+Ac_x, Ac_y.
 """
 from __future__ import annotations
 
@@ -24,14 +28,18 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from . import secularity
+from .scenarios import Ef, Go, P, h
 from .symbols import W_x, W_y, Wc_x, Wc_y, chi, dW_x, dW_y, dWc_x, dWc_y, g, reduce, s
 
 #: Amplitude-equation symbols of ARCHITECTURE.md (plain names: codegen looks them up by name).
 A_x, A_y, Ac_x, Ac_y = sp.symbols("A_x A_y Ac_x Ac_y")
 alpha, beta, gamma, xi_par, xi_perp, dF, G = sp.symbols("alpha beta gamma xi_par xi_perp dF G")
+#: coefficient of the direct forcing by an imposed oscillatory flow (dA/dt = ... + kappa G_o Ef e_x)
+kappa = sp.Symbol("kappa")
 eps = sp.Symbol("epsilon", positive=True)
 
-GENERATORS = (W_x, W_y, Wc_x, Wc_y, dW_x, dW_y, dWc_x, dWc_y, chi, g)
+GENERATORS = (W_x, W_y, Wc_x, Wc_y, dW_x, dW_y, dWc_x, dWc_y, chi, g, h, P)
+_AMPLITUDES = (W_x, W_y, Wc_x, Wc_y, dW_x, dW_y, dWc_x, dWc_y)
 _W = (W_x, W_y)
 _Wc = (Wc_x, Wc_y)
 _dW = (dW_x, dW_y)
@@ -112,6 +120,7 @@ class AmplitudeResult:
     conditions: tuple                     # per component: {monomial: Quadrature}
     checks: dict = field(default_factory=dict)
     shear: bool = True
+    forcing: object = None                # the amplitude-free monomial (h P) kappa multiplies, or None
 
 
 def project(forcing: dict, sc=None):
@@ -178,6 +187,16 @@ def amplitude_equation(forcing: dict, shear: bool = True, sc=None, verify: bool 
             require("no g^2 W_x in y component", _get(cy, g**2 * W_x))
         expected_x |= {g**2 * W_x}
         expected_y |= {g**2 * W_y}
+    free = sorted({m for comp in conds for m in comp if not m.has(*_AMPLITUDES)}, key=sp.default_sort_key)
+    if len(free) > 1:
+        raise StructureError(f"more than one amplitude-free forcing monomial: {free}")
+    forcing_mono = free[0] if free else None
+    if forcing_mono is not None:
+        coeffs["Lambda_kappa"] = _get(cx, forcing_mono)
+        if verify:
+            require(f"no {forcing_mono} in y component (the flow is along e_x)", _get(cy, forcing_mono))
+        expected_x |= {forcing_mono}
+        expected_y |= {forcing_mono}
     # Every other monomial must vanish: no other cubic structure, no odd powers of g, ...
     for name, comp, expected in (("x", cx, expected_x), ("y", cy, expected_y)):
         for mono, qd in comp.items():
@@ -192,24 +211,28 @@ def amplitude_equation(forcing: dict, shear: bool = True, sc=None, verify: bool 
     if shear:
         numbers["xi_par"] = -coeffs["mLambda_xi_par"].expr() / lam.expr()
         numbers["xi_perp"] = -coeffs["mLambda_xi_perp"].expr() / lam.expr()
+    if forcing_mono is not None:
+        numbers["kappa"] = coeffs["Lambda_kappa"].expr() / lam.expr()
 
-    eq_W = _model_equation(_W, _Wc, chi, g, shear)
+    eq_W = _model_equation(_W, _Wc, chi, g, shear, forcing_mono)
     if verify:
         _check_against_projection(conds, coeffs, eq_W, shear)
     eq_A = rescale(eq_W)
     return AmplitudeResult(coefficients=coeffs, numbers=numbers, equation_W=eq_W, equation_A=eq_A,
-                           conditions=conds, checks=checks, shear=shear)
+                           conditions=conds, checks=checks, shear=shear, forcing=forcing_mono)
 
 
-def _model_equation(Wv, Wcv, chi_, g_, shear):
-    """alpha W*(W.W) + beta W (W*.W) + (gamma chi - xi g^2) per component (eq. amplitude W)."""
+def _model_equation(Wv, Wcv, chi_, g_, shear, forcing=None):
+    """alpha W*(W.W) + beta W (W*.W) + (gamma chi - xi g^2) per component (eq. amplitude W),
+    plus kappa * forcing in the x component if an amplitude-free ``forcing`` monomial is given."""
     WW = Wv[0] ** 2 + Wv[1] ** 2
     WcW = Wcv[0] * Wv[0] + Wcv[1] * Wv[1]
     xis = (xi_par, xi_perp)
     out = []
     for j in range(2):
         lin = gamma * chi_ - (xis[j] * g_**2 if shear else 0)
-        out.append(alpha * Wcv[j] * WW + beta * Wv[j] * WcW + lin * Wv[j])
+        out.append(alpha * Wcv[j] * WW + beta * Wv[j] * WcW + lin * Wv[j]
+                   + (kappa * forcing if forcing is not None and j == 0 else 0))
     return tuple(out)
 
 
@@ -217,9 +240,10 @@ def _check_against_projection(conds, coeffs, eq_W, shear):
     """The identified equation reproduces every monomial of the projection: Lambda dW/dT =
     Lambda*(model rhs) with Lambda*alpha, ... replaced by their quadratures (symbolic, by key)."""
     rep = {alpha: sp.Symbol("La"), beta: sp.Symbol("Lb"), gamma: sp.Symbol("Lg"),
-           xi_par: sp.Symbol("Lxp"), xi_perp: sp.Symbol("Lxq")}
+           xi_par: sp.Symbol("Lxp"), xi_perp: sp.Symbol("Lxq"), kappa: sp.Symbol("Lk")}
     names = {sp.Symbol("La"): "Lambda_alpha", sp.Symbol("Lb"): "Lambda_beta", sp.Symbol("Lg"): "Lambda_gamma",
-             sp.Symbol("Lxp"): "mLambda_xi_par", sp.Symbol("Lxq"): "mLambda_xi_perp"}
+             sp.Symbol("Lxp"): "mLambda_xi_par", sp.Symbol("Lxq"): "mLambda_xi_perp",
+             sp.Symbol("Lk"): "Lambda_kappa"}
     sign = {sp.Symbol("Lxp"): -1, sp.Symbol("Lxq"): -1}
     for j in range(2):
         model = monomials(sp.expand(eq_W[j].xreplace(rep)), GENERATORS + tuple(names))
@@ -246,7 +270,8 @@ def rescale(eq_W):
     A_x**2*Ac_x*alpha + A_x*dF*gamma
     """
     sub = {W_x: A_x / sp.sqrt(eps), W_y: A_y / sp.sqrt(eps), Wc_x: Ac_x / sp.sqrt(eps),
-           Wc_y: Ac_y / sp.sqrt(eps), chi: dF / eps, g: G / sp.sqrt(eps)}
+           Wc_y: Ac_y / sp.sqrt(eps), chi: dF / eps, g: G / sp.sqrt(eps),
+           h: Go / eps ** sp.Rational(3, 2), P: Ef}
     out = []
     for e in eq_W:
         r = sp.expand(sp.powsimp(sp.expand(eps ** sp.Rational(3, 2) * sp.sympify(e).xreplace(sub))))
@@ -268,6 +293,15 @@ def amplitude_document(result: AmplitudeResult, inputs_sha256: str | None = None
     doc = {"schema": 1, "variables": ["A_x", "A_y"], "conjugates": ["Ac_x", "Ac_y"],
            "parameters": params, "complex_parameters": cparams, "shear": result.shear,
            "rhs": rhs, "sha256": hashlib.sha256("\n".join(rhs).encode()).hexdigest()}
+    if result.forcing is not None:
+        # the imposed oscillatory flow: kappa (complex), G_o and the detuning Omega - omega (real);
+        # Ef stands for e^(i detuning t), the forcing's phase relative to the mode's e^(i omega t)
+        params = [p for p in params if result.shear or p not in ("xi_par", "xi_perp", "G")]
+        cparams = [p for p in cparams if result.shear or p not in ("xi_par", "xi_perp")]
+        doc["parameters"] = params + ["kappa", "Go", "detuning"]
+        doc["complex_parameters"] = cparams + ["kappa"]
+        doc["phase_factors"] = {"Ef": {"is": "exp(I*detuning*t)", "detuning": "Omega - omega",
+                                       "time": "t"}}
     if inputs_sha256 is not None:
         doc["inputs_sha256"] = inputs_sha256
     if provenance is not None:

@@ -10,16 +10,25 @@ or, with ``--shear-free`` (g = 0: the expansion is built without any shear term,
 work is done), ``integrands_shear_free.json``, ``amplitude_equation_shear_free.json``,
 ``derivation_shear_free.tex``, so the full outputs are not overwritten.
 
+``--scenario NAME`` (``derivation.scenarios``: ``steady-shear``, the default and the paper's;
+``oscillatory-shear``; ``steady+oscillatory``) chooses the imposed flow; the same stages run for
+every scenario and a scenario other than the default writes its files with its suffix, e.g.
+``integrands_oscillatory_shear.json``, ``amplitude_equation_oscillatory_shear.json``,
+``derivation_oscillatory_shear.tex``.
+
 Caching: the key is the sha256 of the derivation's source files and the options; it is stored
 in each JSON output as ``inputs_sha256`` (and in the first line of the .tex), and the outputs
 are kept in the local cache ``<out>/cache/derivation/<key>/``.  If that cache holds them,
 nothing is recomputed (this path imports no SymPy) and outputs are rewritten only if their bytes
-differ.  Progress lines with timings go to stderr; the outputs carry no run times or dates, so a
-rerun reproduces them byte for byte.
+differ.  One line per stage with its timing goes to stderr (on a terminal, the stage being worked
+on is shown first and overwritten when it is done); the outputs carry no run times or dates, so a
+rerun reproduces them byte for byte.  Bad input: one line ``derivation: error: ...``, exit
+status 2, nothing written.
 """
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import sys
 import time
@@ -30,8 +39,26 @@ import artifacts
 HERE = Path(__file__).resolve().parent
 #: sources whose text determines the derivation's outputs (the code part of the cache key)
 SOURCES = ("symbols.py", "model.py", "expansion.py", "solutions.py", "secularity.py",
-           "amplitude.py", "integrands.py", "latex.py", "derive.py")
+           "amplitude.py", "integrands.py", "latex.py", "derive.py", "scenarios.py")
 SCHEMA = 1
+#: the problem's data (problem/), read by derivation/symbols.py
+PROBLEM_DATA = HERE.parent / "problem" / "__init__.py"
+#: scenario names (derivation/scenarios.py), here without SymPy: a cached run must not import it
+SCENARIO_NAMES = ("steady-shear", "oscillatory-shear", "steady+oscillatory")
+
+
+def _scenario_name(shear):
+    """The scenario name of a ``shear`` argument that is not a plain bool (a name or a Scenario)."""
+    return shear if isinstance(shear, str) else getattr(shear, "name", None)
+
+
+def scenario_suffix(name: str) -> str:
+    """File suffix of a scenario's outputs.
+
+    >>> scenario_suffix("steady+oscillatory"), scenario_suffix("steady-shear")
+    ('_steady_oscillatory', '')
+    """
+    return "" if name == "steady-shear" else "_" + name.replace("+", "_").replace("-", "_")
 
 
 class UsageError(Exception):
@@ -48,7 +75,9 @@ def _parser():
                 description="symbolic derivation: writes integrands.json, amplitude_equation.json, derivation.tex")
     p.add_argument("--shear-free", action="store_true",
                    help="g = 0: no shear terms anywhere (separate output files)")
-    p.add_argument("--out", default=None, help="output folder (default generated/)")
+    p.add_argument("--scenario", default="steady-shear",
+                   help="imposed flow: steady-shear (default), oscillatory-shear, steady+oscillatory")
+    p.add_argument("--out", default=None, metavar="DIR", help="output folder (default generated/)")
     p.add_argument("--force", action="store_true", help="recompute even if cached outputs are current")
     return p
 
@@ -56,7 +85,8 @@ def _parser():
 def output_paths(out_dir, shear: bool) -> dict:
     """{"integrands", "amplitude", "tex"}: the files a run writes."""
     out_dir = Path(out_dir)
-    sfx = "" if shear else "_shear_free"
+    name = _scenario_name(shear)
+    sfx = scenario_suffix(name) if name is not None else ("" if shear else "_shear_free")
     return {"integrands": out_dir / f"integrands{sfx}.json",
             "amplitude": out_dir / f"amplitude_equation{sfx}.json",
             "tex": out_dir / f"derivation{sfx}.tex"}
@@ -68,8 +98,11 @@ def inputs_key(shear: bool) -> str:
     >>> len(inputs_key(True)), inputs_key(True) != inputs_key(False)
     (64, True)
     """
-    src = artifacts.source_hash(*[HERE / name for name in SOURCES])
-    return artifacts.sha256_json({"schema": SCHEMA, "sources": src, "options": {"shear": bool(shear)}})
+    # the problem's data (boundary conditions) is read by symbols.py: part of the key
+    src = artifacts.source_hash(*[HERE / name for name in SOURCES], PROBLEM_DATA)
+    scn = _scenario_name(shear)
+    options = {"scenario": scn} if scn is not None else {"shear": bool(shear)}
+    return artifacts.sha256_json({"schema": SCHEMA, "sources": src, "options": options})
 
 
 def _tex_header(key):
@@ -82,9 +115,18 @@ def cached(out_dir, key: str, shear: bool) -> bool:
     return all((store / p.name).exists() for p in output_paths(out_dir, shear).values())
 
 
+def _is_terminal(stream):
+    """Whether progress may be drawn on ``stream``: it is the terminal on file descriptor 2."""
+    return os.isatty(2) and getattr(stream, "isatty", lambda: False)()
+
+
 class _Progress:
+    """Per-stage timing lines on ``stream``; on a terminal the stage under way is shown first
+    (overwritten with a carriage return when it ends), never in a captured stream."""
+
     def __init__(self, stream):
         self.stream = stream
+        self.live = _is_terminal(stream)
         self.t0 = time.perf_counter()
         self.times = {}
 
@@ -94,14 +136,20 @@ class _Progress:
         class _Stage:
             def __enter__(self):
                 self.t = time.perf_counter()
-                print(f"derive: {name} ...", file=prog.stream, flush=True)
+                if prog.live:
+                    elapsed = self.t - prog.t0
+                    prog.stream.write(f"\r\033[Kderivation: {name} ... [{elapsed:.1f} s]")
+                    prog.stream.flush()
                 return self
 
             def __exit__(self, *exc):
                 dt = time.perf_counter() - self.t
+                if prog.live:       # erase the live line (also when interrupted)
+                    prog.stream.write("\r\033[K")
+                    prog.stream.flush()
                 if exc[0] is None:
                     prog.times[name] = round(dt, 3)
-                    print(f"derive: {name} done in {dt:.2f} s", file=prog.stream, flush=True)
+                    print(f"derivation: {name} done in {dt:.2f} s", file=prog.stream, flush=True)
                 return False
 
         return _Stage()
@@ -120,6 +168,8 @@ def run(shear: bool = True, out_dir=None, force: bool = False, stream=None) -> d
     reproduced the committed files.  Outputs are rewritten only where their bytes change.
     """
     stream = sys.stderr if stream is None else stream
+    if _scenario_name(shear) == "steady-shear":  # the paper's run: files and key unchanged
+        shear = True
     out_dir = Path(out_dir) if out_dir is not None else artifacts.GENERATED
     paths = output_paths(out_dir, shear)
     key = inputs_key(shear)
@@ -129,7 +179,7 @@ def run(shear: bool = True, out_dir=None, force: bool = False, stream=None) -> d
         changed = [str(paths[n]) for n in paths
                    if artifacts.write_if_changed(paths[n], stored[n].read_bytes())]
         note = f"restored {', '.join(changed)}" if changed else "outputs unchanged"
-        print(f"derive: cached (inputs sha256 {key[:12]}); nothing recomputed; {note}",
+        print(f"derivation: cached (inputs sha256 {key[:12]}); nothing recomputed; {note}",
               file=stream, flush=True)
         return {"cached": True, "paths": paths, "key": key, "times": {}}
     prog = _Progress(stream)
@@ -144,11 +194,14 @@ def run(shear: bool = True, out_dir=None, force: bool = False, stream=None) -> d
         changed = [str(paths[n]) for n, blob in data.items() if artifacts.write_if_changed(paths[n], blob)]
     total = time.perf_counter() - prog.t0
     what = f"wrote {', '.join(changed)}" if changed else f"reproduced {', '.join(str(p) for p in paths.values())} byte for byte"
-    print(f"derive: {what} ({total:.2f} s total)", file=stream, flush=True)
+    print(f"derivation: {what} ({total:.2f} s total)", file=stream, flush=True)
     return {"cached": False, "paths": paths, "key": key, "times": prog.times}
 
 
 def _derive(shear, prog) -> dict:
+    if isinstance(shear, str):      # a scenario by name (derivation/scenarios.py)
+        from .scenarios import by_name
+        shear = by_name(shear)
     with prog.stage("model and expansion (orders eps^1/2, eps, eps^3/2)"):
         from . import expansion
         expansion.orders(shear)
@@ -170,7 +223,7 @@ def _derive(shear, prog) -> dict:
         sc = secularity.secularity_condition(secularity.solvability(ap))
     with prog.stage("amplitude equation (coefficients identified, structure checked)"):
         from . import amplitude
-        res = amplitude.amplitude_equation(fundamental, shear=shear, sc=sc)
+        res = amplitude.amplitude_equation(fundamental, shear=bool(shear), sc=sc)
     return {"shear": shear, "leading": leading, "first_order_forcing": first_forcing, "first_order": first,
             "fundamental": fundamental, "operator": op, "adjoint": ap, "correspondence": corr,
             "secularity": sc, "amplitude": res}
@@ -187,9 +240,12 @@ def _documents(record, shear, key) -> dict:
     from . import amplitude, integrands, latex
     res = record["amplitude"]
     prov = _provenance()
-    integ = integrands.integrands_document(res.numbers, shear=shear, drag="c", inputs_sha256=key,
+    integ = integrands.integrands_document(res.numbers, shear=bool(record["shear"]), drag="c", inputs_sha256=key,
                                            provenance=prov)
     amp = amplitude.amplitude_document(res, inputs_sha256=key, provenance=prov)
+    if _scenario_name(shear) is not None:
+        from . import scenario_documents
+        return scenario_documents.documents(record, record["shear"], integ, amp)
     return {"integrands": integ, "amplitude": amp, "tex": latex.document(record)}
 
 
@@ -200,6 +256,14 @@ def main(argv=None) -> int:
         argv = argv[1:]
     try:
         args = _parser().parse_args(argv)
+        if args.out is not None and not args.out.strip():
+            raise UsageError("--out needs a folder name")
+        scenario = args.scenario    # checked before --out is created: bad input writes nothing
+        if scenario not in SCENARIO_NAMES:
+            raise UsageError(f"unknown scenario {scenario!r} (known: {', '.join(SCENARIO_NAMES)})")
+        if args.shear_free and scenario != "steady-shear":
+            raise UsageError("--shear-free is the g = 0 run of the default scenario; "
+                             "it takes no --scenario")
         out = Path(args.out) if args.out is not None else None
         if out is not None and out.exists() and not out.is_dir():
             raise UsageError(f"--out {out} exists and is not a folder")
@@ -209,12 +273,12 @@ def main(argv=None) -> int:
             except OSError as exc:
                 raise UsageError(f"--out {out}: {exc.strerror or exc}") from None
     except UsageError as exc:
-        print(f"derive: error: {exc}", file=sys.stderr)
+        print(f"derivation: error: {exc}", file=sys.stderr)
         return 2
     try:
-        run(shear=not args.shear_free, out_dir=out, force=args.force)
+        run(shear=scenario if not args.shear_free else False, out_dir=out, force=args.force)
     except OSError as exc:          # an output folder that cannot be created or written
-        print(f"derive: error: {exc.strerror or exc}: {exc.filename or ''}", file=sys.stderr)
+        print(f"derivation: error: {exc.strerror or exc}: {exc.filename or ''}", file=sys.stderr)
         return 2
     return 0
 

@@ -28,8 +28,8 @@ import sympy as sp
 from sympy import Add, Derivative, Function, Mul, Rational, S, expand
 from sympy.core.function import AppliedUndef
 
-from . import model
-from .symbols import (E, Fc, T, chi, d_T, d_s, d_tau, delta, g, harmonics, s, tau, vadd,
+from . import model, scenarios
+from .symbols import (E, Fc, T, chi, d_T, d_s, d_tau, delta, harmonics, s, tau, vadd,
                       vscale)
 
 __all__ = ["MAX_ORDER", "Equation", "Condition", "Order", "unknowns", "orders", "order",
@@ -98,8 +98,9 @@ def _series(shear):
         # eq. (time transform): unknown functions carry tau, T explicitly
         return tuple(sp.diff(x, tau) + delta**2 * sp.diff(x, T) for x in v)
 
-    return model.problem(fields, d_t, shear_rate=delta * g if shear else 0,
-                         tip_force=Fc + delta**2 * chi)
+    # the imposed flow is the scenario's (True: steady shear delta g z e_x; False: none)
+    return model.problem(fields, d_t, shear_rate=0, tip_force=Fc + delta**2 * chi,
+                         flow=scenarios.of(shear).flow)
 
 
 def _coeffs(x):
@@ -146,14 +147,14 @@ def orders(shear=True):
 
     ``shear=False`` builds the shear-free problem (g = 0) without any shear term.
     """
-    return list(_orders(bool(shear)))
+    return list(_orders(scenarios.key(shear)))
 
 
 def order(k, shear=True):
     """The ``Order`` at delta^k (k = 1, 2, 3)."""
     if k not in range(1, MAX_ORDER + 1):
         raise ValueError(f"order k must be 1..{MAX_ORDER}, got {k!r}")
-    return _orders(bool(shear))[k - 1]
+    return _orders(scenarios.key(shear))[k - 1]
 
 
 def base_residuals(shear=True):
@@ -263,6 +264,9 @@ def _term_harmonic(term, tab, n, cache):
                     for j, bj in hs.items():
                         new[i + j] = new.get(i + j, S.Zero) + a * bj
                 acc = new
+        elif b == E and ex_.is_Integer:
+            # an explicit fast-time harmonic of the imposed flow (e.g. cos(Omega t)) shifts n
+            acc = {i + int(ex_): a for i, a in acc.items()}
         else:
             if f.has(E):
                 raise ValueError("generic forcing must not contain E")

@@ -47,7 +47,10 @@ _SYMBOL_TEX = {"W_x": "W_x", "W_y": "W_y", "Wc_x": "W_x^{*}", "Wc_y": "W_y^{*}",
                "Fc": r"\mathcal{F}_c", "omega": r"\omega", "chi": r"\chi", "E": r"e^{i\omega\tau}",
                "A_x": "A_x", "A_y": "A_y", "Ac_x": "A_x^{*}", "Ac_y": "A_y^{*}",
                "dF": r"\Delta\mathcal{F}", "G": r"\mathcal{G}", "xi_par": r"\xi^{\parallel}",
-               "xi_perp": r"\xi^{\perp}", "epsilon": r"\epsilon"}
+               "xi_perp": r"\xi^{\perp}", "epsilon": r"\epsilon",
+               # the oscillatory shear of derivation.scenarios
+               "P": r"e^{i\Delta T}", "Ef": r"e^{i(\Omega-\omega)t}", "Go": r"\mathcal{G}_o",
+               "detuning": r"(\Omega-\omega)"}
 
 
 def _primes(k):
@@ -784,6 +787,8 @@ def _amplitude_section(doc, record):
              r"\mathbf{W}"]
     if not record["shear"]:     # isotropic: gamma chi W, not its e_x and e_y parts
         order = order[:2] + order[4:] + order[2:4]
+    if getattr(res, "forcing", None) is not None:   # an imposed flow forcing the mode along e_x
+        order = order + [r"\mathbf{e}_x"]
     cands = [next(c for c in cat if c.tex == t) for t in order]
     rows = []
     vecW = tuple(res.equation_W) + (sp.Integer(0),)
@@ -815,7 +820,7 @@ def _coefficient_section(record):
                "${\\phi^*}^{(k)}$; every integral is over $s\\in[0,1]$:\n")
     labels = {"Lambda": "\\Lambda", "Lambda_alpha": "\\Lambda\\alpha", "Lambda_beta": "\\Lambda\\beta",
               "Lambda_gamma": "\\Lambda\\gamma", "mLambda_xi_par": "-\\Lambda\\xi^{\\parallel}",
-              "mLambda_xi_perp": "-\\Lambda\\xi^{\\perp}"}
+              "mLambda_xi_perp": "-\\Lambda\\xi^{\\perp}", "Lambda_kappa": "\\Lambda\\kappa"}
     adj = [adjointc(s)] + [sp.Derivative(adjointc(s), (s, k)) for k in (1, 2, 3)]
     for key, q in res.coefficients.items():
         groups = {}

@@ -61,12 +61,16 @@ def drag(t, u, anisotropy=c):
     return vsub(u, vscale(anisotropy * dot(t, u), t))
 
 
-def force_balance(F, t, r, r_t, shear_rate, anisotropy=c):
+def force_balance(F, t, r, r_t, shear_rate, anisotropy=c, flow=None):
     """F_s + (I - c t t).(G z e_x - r_t) (eq. force and moment balances a).
 
-    ``shear_rate`` = 0 builds no shear term at all (the shear-free problem).
+    ``shear_rate`` = 0 builds no shear term at all (the shear-free problem).  ``flow``, if given,
+    is the imposed velocity u at r (a 3-vector, e.g. from ``derivation.scenarios``) and replaces
+    G z e_x: F_s + (I - c t t).(u - r_t).
     """
-    if shear_rate == 0:
+    if flow is not None:
+        rel = vsub(flow, r_t)
+    elif shear_rate == 0:
         rel = vscale(-1, r_t)
     else:
         rel = vsub(vscale(shear_rate * r[2], ex), r_t)
@@ -98,11 +102,14 @@ def tip_bcs(F, t, M, tip_force):
     return {"F1": vadd(at(F, 1), vscale(tip_force, at(t, 1))), "M1": at(M, 1)}
 
 
-def problem(fields, d_t, shear_rate, tip_force, anisotropy=c):
-    """All residuals for ``fields`` (a ``Fields``); ``d_t`` maps a vector to its time derivative."""
+def problem(fields, d_t, shear_rate, tip_force, anisotropy=c, flow=None):
+    """All residuals for ``fields`` (a ``Fields``); ``d_t`` maps a vector to its time derivative.
+
+    ``flow``: optional callable r -> imposed velocity u(r) (see :func:`force_balance`)."""
     r, t, F, M = fields.r, fields.t, fields.F, fields.M
+    u = flow(r) if flow is not None else None
     eqs = {"a": geometric(r, t),
-           "b": force_balance(F, t, r, d_t(r), shear_rate, anisotropy),
+           "b": force_balance(F, t, r, d_t(r), shear_rate, anisotropy, flow=u),
            "c": moment_balance(M, t, F),
            "d": constitutive(M, t)}
     bcs = wall_bcs(r, t)

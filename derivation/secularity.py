@@ -26,30 +26,15 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import Fc, fd, omega, reduce, register_conjugate_pair, s
+from . import symbols as _symbols
+from .symbols import Fc, fd, omega, reduce, s
 
 #: The paper's adjoint eigenfunction phi(s) (eq. adjoint def, normalised by phi(0) = 1) and its
-#: conjugate; tree fields "adjoint" and "adjoint_conj".
-adjoint = sp.Function("adjoint")
-adjointc = sp.Function("adjointc")
-
-
-def _adjoint_ode(f, sign):
-    """k-th derivative (k >= 4) of phi (sign=1) or phi* (sign=-1) lowered with eq. (adjoint def):
-    phi'''' = -Fc phi'' + i omega phi, conjugate phi*'''' = -Fc phi*'' - i omega phi*."""
-    def rule(k, x):
-        low = lambda j: reduce(fd(f, j, x))  # noqa: E731  (applies the boundary values too)
-        return sp.expand(-Fc * low(k - 2) + sign * sp.I * omega * low(k - 4))
-    return rule
-
-
-# Teach the shared conjugation / reduction the adjoint pair (eq. adjoint def with phi(0) = 1).
-register_conjugate_pair(
-    adjoint, adjointc,
-    bcs={(0, 0): sp.Integer(1), (1, 0): sp.Integer(0), (2, 0): sp.Integer(0), (0, 1): sp.Integer(0),
-         (3, 1): -Fc * fd(adjoint, 1, 1)},
-    ode=(_adjoint_ode(adjoint, 1), _adjoint_ode(adjointc, -1)),
-)
+#: conjugate; tree fields "adjoint" and "adjoint_conj".  Its statement (ODE, boundary values) is
+#: read by the shared reduction from :mod:`problem`; this module derives the adjoint problem by
+#: integration by parts and :func:`phi_correspondence` checks that statement against it.
+adjoint = _symbols.adjoint
+adjointc = _symbols.adjointc
 
 I = sp.I
 POINTS = (sp.Integer(0), sp.Integer(1))

@@ -26,7 +26,7 @@ from functools import lru_cache
 import sympy as sp
 from sympy import Add, Function, S, Symbol, expand
 
-from . import expansion
+from . import expansion, scenarios
 from .model import Fields
 from .symbols import (E, Fc, W, Wc, chi, conj, cross, d_s, ell, ex, ez, fd, g, integrate, p,
                       reduce, s, vadd, vanishes, varphi, vscale, w_degree, zero)
@@ -91,8 +91,8 @@ def leading(shear=True):
 
     Checked by substitution into the O(eps^1/2) problem.  No "G" part when ``shear=False``.
     """
-    parts = _leading(bool(shear))
-    _checked_leading(bool(shear))
+    parts = _leading(scenarios.key(shear))
+    _checked_leading(scenarios.key(shear))
     return dict(parts)
 
 
@@ -194,7 +194,7 @@ def first_order_forcing(shear=True):
     R(2)..R(5) are the forcing of eqs. (eqs 1 b-d) and (constraint 1); "tip" is the right-hand
     side of (bcs 1 c).  Parts: "WW", "GW", "GG" (shear only) and "chi".
     """
-    fr = _first_order_forcing(bool(shear))
+    fr = _first_order_forcing(scenarios.key(shear))
     return {part: {k: fr[part][k] for k in ("R2", "R3", "R4", "R5", "tip")} for part in fr}
 
 
@@ -265,8 +265,8 @@ def first_order(shear=True):
 
     Checked: moment balance (eqs 1 c) identically satisfied, all BCs hold.
     """
-    sols = _first_order(bool(shear))
-    _checked_first_order(bool(shear))
+    sols = _first_order(scenarios.key(shear))
+    _checked_first_order(scenarios.key(shear))
     return dict(sols)
 
 
@@ -297,7 +297,7 @@ def fundamental_forcing(shear=True):
     "Delta_f": {"f2", "f3", "f4", "h"} (coefficient of g^2, eq. f new) or None if shear=False}.
     Expressions in W, Wc, dW, chi, g, c, Fc, omega, varphi, varphic, ell and nested Integrals.
     """
-    shear = bool(shear)
+    shear = scenarios.key(shear)
     f = _fundamental(shear)
     out = dict(f)
     out["fbar"] = {k: tuple(reduce(expand(x).subs(g, 0)) for x in v) for k, v in f.items()}
@@ -319,8 +319,9 @@ def fundamental_forcing(shear=True):
 
 
 #: origins of the E^1 forcing at O(eps^3/2) (eq. S terms): slow modulation dW/dT, the
-#: bifurcation parameter chi, cubic whirling WWW, and shear-shear-whirling GGW
-FUNDAMENTAL_PARTS = ("dW", "chi", "WWW", "GGW")
+#: bifurcation parameter chi, cubic whirling WWW, shear-shear-whirling GGW, and "flow": the
+#: imposed flow forcing the filament directly (amplitude-free; zero under steady shear)
+FUNDAMENTAL_PARTS = ("dW", "chi", "WWW", "GGW", "flow")
 
 
 def _fundamental_origin(term, degrees):
@@ -329,7 +330,7 @@ def _fundamental_origin(term, degrees):
         return "dW" if degrees == (1, 0) and not term.has(chi) else None
     if term.has(chi):
         return "chi" if degrees == (1, 0) else None
-    return {(3, 0): "WWW", (1, 2): "GGW"}.get(degrees)
+    return {(3, 0): "WWW", (1, 2): "GGW", (0, 0): "flow"}.get(degrees)
 
 
 def _split_fundamental(expr):
@@ -350,6 +351,6 @@ def fundamental_parts(shear=True):
 
 def third_order_forcing(shear=True, harmonic=1):
     """O(eps^3/2) forcing S(2), S(3), S(4) and the tip forcing (E^``harmonic`` coefficient)."""
-    lower = {1: total(_leading(bool(shear))), 2: total(_first_order(bool(shear)))}
-    frc = expansion.forcing(3, lower, bool(shear), harmonic=harmonic)
+    lower = {1: total(_leading(scenarios.key(shear))), 2: total(_first_order(scenarios.key(shear)))}
+    frc = expansion.forcing(3, lower, scenarios.key(shear), harmonic=harmonic)
     return {"S2": frc["b"], "S3": frc["c"], "S4": frc["d"], "tip": frc["F1"]}

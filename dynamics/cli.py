@@ -142,6 +142,8 @@ def _parser():
                    help="default initial data with A_y = 0 (the run stays in that plane)")
     f = command("figures", "write the paper's figures (PNG and PDF)")
     f.add_argument("--out", default=None, metavar="DIR", help="output folder (default figures/)")
+    from . import forced_cli        # the oscillatory-shear scenario (dynamics/forced.py)
+    forced_cli.register(command, _real)
     return p
 
 
@@ -554,6 +556,10 @@ def cmd_figures(args):
     print(_coef_line(info))
     for path in figures.make_all(c, args.out):
         print(f"{PROG}: wrote {path}")
+    # the oscillatory-shear scenario's response curves and locking region (its own coefficients)
+    from . import forced_figures
+    for path in forced_figures.write_all(figures.DEFAULT_OUT if args.out is None else args.out):
+        print(f"{PROG}: wrote {path}")
     return 0
 
 
@@ -571,6 +577,9 @@ def main(argv=None):
         command = args.command
         if command is None:
             raise UsageError("a command is needed: thresholds, states, run or figures")
+        if command == "forced-states":
+            from . import forced_cli
+            return forced_cli.cmd_forced_states(args, UsageError)
         run = {"thresholds": cmd_thresholds, "states": cmd_states, "run": cmd_run,
                "figures": cmd_figures}[command]
         if command == "figures":       # plotting code of its own, with its own conventions

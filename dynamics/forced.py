@@ -43,7 +43,9 @@ import numpy as np
 
 __all__ = ["ForcedCoefficients", "load_coefficients", "params", "kernel", "planar_states",
            "steady_states", "eigenvalues", "state_record", "response_curve", "fold_curve",
-           "hopf_curve", "transverse_curves", "locking_map", "run", "classify_run"]
+           "hopf_curve", "transverse_curves", "locking_map", "nonplanar_branch", "stability_changes",
+           "whirling_detuning", "nonplanar_boundaries",
+           "run", "classify_run"]
 
 COEFFICIENTS_NAME = "coefficients_oscillatory_shear.json"
 
@@ -165,6 +167,25 @@ def _newton(k, Y, P, iters=60, tol=1e-13):
     return Y, ok
 
 
+def _seeds(c, dF, Go, detuning, n_random, rng):
+    """Newton starts (rows of real states): the unforced attractors, i.e. circular whirling
+    a e^(i theta) (e_x +- i e_y) with a^2 = gamma_r dF / (-2 beta_r) on a ring of 12 phases in both
+    senses (dF > 0; eq. whirling free of the unforced equation), whose phase the weak forcing
+    selects (an Adler tongue from G_o = 0), and ``n_random`` random starts on the scale of the
+    planar response."""
+    rows = []
+    a2 = (c.gamma.real * dF) / (-2 * c.beta.real)
+    if a2 > 0:
+        a = np.sqrt(a2)
+        for th in np.linspace(0, 2 * np.pi, 12, endpoint=False):
+            for sense in (1, -1):
+                B = a * np.exp(1j * th) * np.array([1, 1j * sense])
+                rows.append(_state(B))
+    scale = max([abs(b) for b in planar_states(c, dF, Go, detuning)] + [np.sqrt(max(a2, 0)), 1e-300])
+    rows += list(rng.normal(size=(n_random, 4)) * scale)
+    return np.array(rows).reshape(-1, 4)
+
+
 def _dedupe(states, tol=1e-7):
     out = []
     for B in states:
@@ -175,15 +196,14 @@ def _dedupe(states, tol=1e-7):
 
 def steady_states(c: ForcedCoefficients, dF, Go, detuning, starts=48, seed=0):
     """Every locked state found: the planar ones (eq. response cubic) and the non-planar ones
-    Newton converges to from ``starts`` random starts on the scale of the planar response;
-    each non-planar state comes with its mirror image B_y -> -B_y.  Complex 2-vectors."""
+    Newton converges to from the unforced whirling states and ``starts`` random starts
+    (:func:`_seeds`); each non-planar state comes with its mirror image B_y -> -B_y.  Complex
+    2-vectors."""
     k = kernel()
     p = params(c, dF, Go, detuning)
     planar = [np.array([b, 0j]) for b in planar_states(c, dF, Go, detuning)]
-    scale = max([abs(B[0]) for B in planar] + [np.sqrt(abs(c.gamma.real * dF) / abs(c.beta.real) + 1e-300)])
-    rng = np.random.default_rng(seed)
-    Y0 = rng.normal(size=(starts, 4)) * scale
-    Y, ok = _newton(k, Y0, np.broadcast_to(p, (starts, len(p))).copy())
+    Y0 = _seeds(c, dF, Go, detuning, starts, np.random.default_rng(seed))
+    Y, ok = _newton(k, Y0, np.broadcast_to(p, (len(Y0), len(p))).copy())
     found = [np.array([y[0] + 1j * y[1], y[2] + 1j * y[3]]) for y, g in zip(Y, ok) if g]
     nonplanar = []
     for B in found:
@@ -321,16 +341,87 @@ def locking_map(c: ForcedCoefficients, dF, detunings, Gos, starts=24):
         need = np.nonzero(out[i] == 0)[0]
         if not len(need):
             continue
-        scale = np.array([max([abs(b) for b in planar_states(c, dF, Go, detunings[j])] + [1e-3])
-                          for j in need])
-        Y0 = rng.normal(size=(len(need), starts, 4)) * scale[:, None, None]
-        PP = np.repeat(P[need], starts, axis=0)
+        Y0 = np.array([_seeds(c, dF, Go, detunings[j], starts, rng) for j in need])
+        per = Y0.shape[1]
+        PP = np.repeat(P[need], per, axis=0)
         Y, ok = _newton(k, Y0.reshape(-1, 4), PP)
         J = k.jacobian(Y, PP)
         stable = np.linalg.eigvals(J).real.max(axis=1) < 0
         nonplanar = np.hypot(Y[:, 2], Y[:, 3]) > 1e-8 * (1 + np.hypot(Y[:, 0], Y[:, 1]))
-        hit = (ok & stable & nonplanar).reshape(len(need), starts).any(axis=1)
+        hit = (ok & stable & nonplanar).reshape(len(need), per).any(axis=1)
         out[i, need[hit]] = 1
+    return out
+
+
+def nonplanar_branch(c: ForcedCoefficients, dF, Go, detunings, B0):
+    """Natural continuation of a non-planar locked state in the detuning.
+
+    Starting from the state B0 at ``detunings[0]``, Newton at each next detuning from the previous
+    state; returns (rows, end) with rows (detuning, |B|, |B_y|, max Re sigma, Im of the leading
+    sigma) and end "fold" (Newton fails: the branch turns back), "pitchfork" (the state becomes
+    planar: the pitchfork it came from) or "range" (the detunings ran out).  Where
+    max Re sigma changes sign the branch loses stability: through a real sigma (fold or pitchfork)
+    or a complex pair (Hopf: the locked state gives way to drifting).
+    """
+    k = kernel()
+    rows = []
+    y = _state(B0)
+    end = "range"
+    for D in np.asarray(detunings, float):
+        p = params(c, dF, Go, D)
+        Y, ok = _newton(k, y[None, :], p[None, :])
+        if not ok[0]:
+            end = "fold"
+            break
+        if np.hypot(Y[0, 2], Y[0, 3]) < 1e-6 * (1 + np.hypot(Y[0, 0], Y[0, 1])):
+            end = "pitchfork"
+            break
+        y = Y[0]
+        ev = np.linalg.eigvals(k.jacobian(y, p))
+        lead = ev[np.argmax(ev.real)]
+        rows.append((D, float(np.linalg.norm(y)), float(np.hypot(y[2], y[3])), lead.real, abs(lead.imag)))
+    return np.array(rows, dtype=float).reshape(-1, 5), end
+
+
+def stability_changes(rows):
+    """(detuning, kind) where max Re sigma of a continued branch changes sign; kind "hopf" for a
+    complex leading pair, "real" (fold or pitchfork) otherwise."""
+    out = []
+    for a, b in zip(rows[:-1], rows[1:]):
+        if (a[3] < 0) != (b[3] < 0):
+            w = a[3] / (a[3] - b[3])
+            out.append((a[0] + w * (b[0] - a[0]), "hopf" if min(a[4], b[4]) > 1e-6 else "real"))
+    return out
+
+
+def whirling_detuning(c: ForcedCoefficients, dF):
+    """Frequency shift of the free circular whirling, dF (gamma_i - gamma_r beta_i / beta_r)
+    (the unforced equation's whirling state): the centre of the non-planar locking tongue."""
+    return dF * (c.gamma.imag - c.gamma.real * c.beta.imag / c.beta.real)
+
+
+def nonplanar_boundaries(c: ForcedCoefficients, dF, Gos, step=0.005, span=6.0):
+    """Boundaries of the region of stable non-planar locked states, row by row in G_o: from a
+    stable non-planar state at the whirling detuning, continued both ways
+    (:func:`nonplanar_branch`); rows (detuning, G_o, kind) with kind "fold", "hopf" (stability
+    lost through a complex pair), "real" (through a real sigma) or "pitchfork" (the branch
+    reaches the planar one)."""
+    D0 = whirling_detuning(c, dF)
+    out = []
+    for Go in Gos:
+        seeds = [B for B in steady_states(c, dF, Go, D0) if abs(B[1]) > 0 and B[1].imag >= 0
+                 and eigenvalues(c, B, dF, Go, D0).real.max() < 0]
+        if not seeds:
+            continue
+        for direction in (1, -1):
+            Ds = D0 + direction * np.arange(0.0, span, step)
+            rows, end = nonplanar_branch(c, dF, Go, Ds, seeds[0])
+            changes = stability_changes(rows)
+            if changes:
+                D, kind = changes[0]
+                out.append((D, Go, kind))
+            elif len(rows) and end in ("fold", "pitchfork"):
+                out.append((rows[-1, 0], Go, end))
     return out
 
 

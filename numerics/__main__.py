@@ -8,9 +8,8 @@ import sys
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-from .cli import main  # noqa: E402
-
-try:
+try:       # the import too: Ctrl-C while modules load is still one line
+    from .cli import main
     sys.exit(main())
 except KeyboardInterrupt:
     sys.stderr.write("interrupted; nothing written\n")

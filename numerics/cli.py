@@ -6,13 +6,16 @@ only when asked: ``--out DIR`` for a side request, ``--main-job`` for the tracke
 ``generated/coefficients.json`` (what ``make derive`` runs); a side request never writes the
 tracked folder.  A rerun with equal inputs (integrands sha256, digits, drag, subset, route, code
 hash) is served from the cache (``<out>/cache/``, default ``generated/cache/``) and recomputes
-nothing.  Bad input: one line on stderr, exit status 2, nothing written.  Imports stay light (no
-SymPy) on this path.  (``python -m derivation coefficients ...`` is the old spelling.)
+nothing.  Bad input: one line on stderr, exit status 2, nothing written; a request whose digits
+cannot be delivered (or, with ``--prove``, proven): one line naming the values that fell short,
+exit status 1, nothing written.  On a terminal, a long run shows one overwritten progress line
+per step on stderr.  Imports stay light (no SymPy) on this path.  (``python -m derivation coefficients ...`` is the old spelling.)
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import sys
 import time
@@ -20,10 +23,21 @@ from fractions import Fraction
 from pathlib import Path
 
 import artifacts
-from .coefficients import MAX_DIGITS
+from .coefficients import DIGITS_MEANING, MAX_DIGITS
 
-KNOWN = ("Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp")
+KNOWN = ("Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp", "kappa")
 INTEGRANDS = artifacts.GENERATED / "integrands.json"
+#: imposed-flow scenarios of the derivation (``--scenario``); files carry the suffix _<slug>
+SCENARIOS = ("steady-shear", "oscillatory-shear", "steady+oscillatory")
+
+
+def scenario_suffix(name):
+    """File-name suffix of a scenario's files ("" for the default steady shear).
+
+    >>> scenario_suffix("oscillatory-shear"), scenario_suffix("steady-shear")
+    ('_oscillatory_shear', '')
+    """
+    return "" if name == "steady-shear" else "_" + name.replace("+", "_").replace("-", "_")
 
 
 class UsageError(Exception):
@@ -47,16 +61,23 @@ def _digits(text):
 
 def _parser():
     p = _Parser(prog="python -m numerics", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="command")
+    sub = p.add_subparsers(dest="command", metavar="{coefficients,drag-table}",
+                           help="coefficients: Fc, omega and the coefficients; drag-table: the "
+                                "coefficients against the drag c")
     for name, help_ in (("coefficients", "compute the coefficients with verified digits"),):
-        c = sub.add_parser(name, help=help_)
-        c.add_argument("--digits", default="15", help="verified significant digits (default 15)")
+        c = sub.add_parser(name, help=help_, description=help_)
+        c.add_argument("--digits", default="15",
+                       help="significant digits to write, counted normwise for complex values "
+                            f"(1..{MAX_DIGITS}, default 15); fewer verified is an error (exit 1)")
         c.add_argument("--only", default=None,
                        help="comma-separated subset of " + ", ".join(KNOWN[2:]))
         c.add_argument("--drag", default="1/2", help="drag anisotropy c in (I - c t t), default 1/2")
         c.add_argument("--shear-free", action="store_true", help="alpha, beta, gamma only (no ell, no xi)")
         c.add_argument("--integrands", default=None,
                        help="integrands JSON (default generated/integrands.json) or 'reference'")
+        c.add_argument("--scenario", default="steady-shear", choices=SCENARIOS,
+                       help="imposed flow (default steady-shear): reads generated/integrands_<scenario>.json"
+                            " and writes coefficients_<scenario>.json, every coefficient (kappa too)")
         c.add_argument("--route", choices=("closed", "quad"), default="closed",
                        help="closed-form exponential quadrature (default) or mpmath.quad")
         c.add_argument("--out", default=None,
@@ -66,21 +87,34 @@ def _parser():
                        help="write the tracked generated/coefficients.json (what make derive runs)")
         c.add_argument("--json", action="store_true", help="print the JSON document instead of a table")
         c.add_argument("--prove", action="store_true",
-                       help="prove the verified digits with ball arithmetic (python-flint)")
-    d = sub.add_parser("drag-table", help="markdown table of the coefficients against the drag c")
-    d.add_argument("--drags", default="0,0.3,0.5", help="comma-separated drag values c")
-    d.add_argument("--digits", default="12", help="verified digits per value (default 12)")
-    d.add_argument("--show", default="6", help="significant digits shown (<= verified)")
+                       help="prove the written digits with ball arithmetic (python-flint); "
+                            "exit 1, nothing written, if a digit is not proven")
+        c.add_argument("--check-only", action="store_true",
+                       help="check the options (digits, drag, subset, --out) and exit: 0 if "
+                            "valid, 2 with the one-line error if not; nothing is read, computed "
+                            "or written (python -m derivation all runs it before deriving)")
+        c.add_argument("--cross-route", action="store_true",
+                       help="also evaluate the other route (mpmath.quad for the closed form, and "
+                            "back) at the lower working precision and record the digits on which "
+                            "the two routes agree (slow)")
+    help_ = "markdown table of the coefficients against the drag c"
+    d = sub.add_parser("drag-table", help=help_, description=help_)
+    d.add_argument("--drags", default="0,0.3,0.5", help="comma-separated drag values c, each in [0, 1)")
+    d.add_argument("--digits", default="12",
+                   help=f"verified digits per value (1..{MAX_DIGITS}, default 12)")
+    d.add_argument("--show", default="6", help="significant digits shown (<= verified, default 6)")
     d.add_argument("--integrands", default=None, help="integrands JSON (default generated/integrands.json)")
     return p
 
 
-def _load_integrands(spec):
+def _load_integrands(spec, default=None):
     from . import trees
+    if spec is not None and not spec.strip():
+        raise UsageError("--integrands needs a file name (or 'reference')")
     if spec == "reference":
         from crosscheck.appendix_integrands import DOCUMENT
         return DOCUMENT, "reference", artifacts.sha256_bytes(trees.dumps(DOCUMENT).encode())
-    path = Path(spec) if spec else INTEGRANDS
+    path = Path(spec) if spec else (default or INTEGRANDS)
     if not path.exists():
         if spec:
             raise UsageError(f"integrands file not found: {path}")
@@ -123,15 +157,27 @@ def _request(args):
     """Validated request (everything checked before anything is computed or written)."""
     from .coefficients import resolve_request
     digits, drag, wanted = _options(args)
-    doc, source, sha = _load_integrands(args.integrands)
+    if args.out is not None and not args.out.strip():
+        raise UsageError("--out needs a folder name")
+    scenario = getattr(args, "scenario", "steady-shear")
+    sfx = scenario_suffix(scenario)
+    # the default scenario reads INTEGRANDS (one name for the derived integrands, patchable)
+    default = INTEGRANDS if not sfx else artifacts.GENERATED / f"integrands{sfx}.json"
+    doc, source, sha = _load_integrands(args.integrands, default)
+    asked = wanted
+    if wanted is None and sfx:      # a scenario's run computes every coefficient it derived
+        wanted = [n for n in KNOWN if n in doc.get("coefficients", {})]
     try:
         names = resolve_request(doc, wanted, drag, args.shear_free)
     except ValueError as exc:
         raise UsageError(f"{source}: {exc}") from None
     if args.main_job and args.out:
         raise UsageError("--main-job writes generated/; it takes no --out")
-    if args.main_job and (wanted is not None or args.shear_free or args.route != "closed"
-                          or args.integrands is not None or drag != Fraction(1, 2)):
+    if args.prove:
+        _prove_bounds(digits)
+    if args.main_job and (asked is not None or args.shear_free or args.route != "closed"
+                          or args.integrands is not None or drag != Fraction(1, 2)
+                          or args.cross_route):
         raise UsageError("--main-job is the full set from the derived integrands at drag 1/2 "
                          "(closed route); a variant is a side request: use --out DIR or --json")
     if args.main_job:
@@ -146,8 +192,19 @@ def _request(args):
     else:
         out = None
     return {"digits": digits, "drag": drag, "doc": doc, "source": source, "sha": sha,
-            "names": names, "only": sorted(set(names)) if wanted is not None else None,
-            "shear_free": bool(args.shear_free), "route": args.route, "out": out}
+            "names": names, "only": sorted(set(names)) if asked is not None else None,
+            "shear_free": bool(args.shear_free), "route": args.route, "out": out,
+            "scenario": scenario, "filename": f"coefficients{sfx}.json"}
+
+
+def _prove_bounds(digits):
+    """--prove needs python-flint, and the ball chain runs at most balls.MAX_DIGITS digits."""
+    try:
+        from . import balls
+    except ImportError as exc:
+        raise UsageError(f"--prove needs python-flint (pip install -e '.[balls]'): {exc}") from None
+    if digits > balls.MAX_DIGITS:
+        raise UsageError(f"--prove works up to --digits {balls.MAX_DIGITS}, got {digits}")
 
 
 def _code_hash():
@@ -156,7 +213,8 @@ def _code_hash():
     from . import coefficients, deflection, expoly, linear, trees
     # balls.py by path: the proof code is part of what a --prove result depends on, and
     # importing it needs python-flint, which a plain run does not
-    return artifacts.source_hash(expoly, trees, coefficients, linear, deflection, reference,
+    import problem
+    return artifacts.source_hash(expoly, trees, coefficients, linear, deflection, reference, problem,
                                  Path(__file__).with_name("balls.py"), Path(__file__))
 
 
@@ -176,25 +234,44 @@ def _document(req, result, code):
     inputs = {"digits": req["digits"], "drag": str(req["drag"]), "only": req["only"],
               "shear_free": req["shear_free"], "route": req["route"],
               "integrands": req["source"], "integrands_sha256": req["sha"]}
+    if req.get("scenario", "steady-shear") != "steady-shear":
+        inputs["scenario"] = req["scenario"]
     method = ("closed form: exact exponential-polynomial quadrature (numerics/expoly.py)"
               if req["route"] == "closed" else "mpmath.quad (Gauss-Legendre, chained cumulative "
               "integrals for variable limits)")
     return {
         "schema": 1,
         "inputs": inputs,
+        "digits_meaning": dict(DIGITS_MEANING),
         "values": result.values,
         "modes": result.modes,
         "provenance": {
             "working_precisions": result.working_precisions,
             "attempts": result.attempts,
-            "verification": "each value computed at both working precisions; only the "
-                            "significant digits on which both agree are written",
+            "verification": "each value computed at both working precisions; only the digits "
+                            "(normwise, see digits_meaning) on which both agree are written",
             "fields_built": result.fields,
             "method": method,
             "versions": _versions(),
             "code_sha256": code,
         },
     }
+
+
+def evidence_text(entry, working_precisions):
+    """The bracket after a printed value: its digits and what each kind of evidence says.
+
+    >>> evidence_text({"digits": 50, "evidence": {"two_precisions": 50, "proven": 53}}, [60, 70])
+    '[50 digits: two precisions agree (dps 60 vs 70); 53 proven (balls)]'
+    """
+    ev = entry.get("evidence", {})
+    text = f"[{entry['digits']} digits: two precisions agree (dps {working_precisions[0]} vs " \
+           f"{working_precisions[1]})"
+    if "two_routes" in ev:
+        text += f"; {ev['two_routes']} two routes agree"
+    if "proven" in ev:
+        text += f"; {ev['proven']} proven (balls)"
+    return text + "]"
 
 
 def _print_table(doc, cached_path=None, stream=None, seconds=None):
@@ -204,28 +281,89 @@ def _print_table(doc, cached_path=None, stream=None, seconds=None):
     width = max(len(k) for k in order)
     for k in order:
         v = doc["values"][k]
-        n = v["digits"]
-        if n == 0:
+        if v["digits"] == 0:
             line = f"{k:<{width}} = (no digit verified)"
         else:
             line = f"{k:<{width}} = {v['re']}"
             if "im" in v:
                 im = v["im"]
                 line += f"  {'-' if im.startswith('-') else '+'}{im.lstrip('-')}i"
-        stream.write(f"{line}   [{n} digits verified: dps {wp[0]} vs {wp[1]}]\n")
+        stream.write(f"{line}   {evidence_text(v, wp)}\n")
     if cached_path:
         stream.write(f"(cached: {cached_path}; nothing recomputed)\n")
     elif seconds is not None:
         stream.write(f"({seconds:.3f} s)\n")
 
 
+class Progress:
+    """A long run's progress on stderr: one line per step with the elapsed time, overwritten
+    with a carriage return; shown only when stderr is a terminal (never into a file or pipe,
+    so captured output stays clean)."""
+
+    def __init__(self, stream=None, enabled=None):
+        self.stream = sys.stderr if stream is None else stream
+        if enabled is None:
+            enabled = os.isatty(2) and getattr(self.stream, "isatty", lambda: False)()
+        self.enabled = enabled
+        self.t0 = time.perf_counter()
+        self.shown = False
+
+    def __call__(self, text):
+        if self.enabled:
+            self.stream.write(f"\r\033[Knumerics: {text}  [{time.perf_counter() - self.t0:.1f} s]")
+            self.stream.flush()
+            self.shown = True
+
+    def clear(self):
+        """Erase the progress line (before a result, an error or an interruption)."""
+        if self.shown:
+            self.stream.write("\r\033[K")
+            self.stream.flush()
+            self.shown = False
+
+
+def _shortfall(short, digits, what):
+    """The one-line complaint about values verified to fewer digits than asked for."""
+    listed = ", ".join(f"{k} {n}" for k, n in short.items())
+    return (f"{what} fewer than the {digits} digits asked for ({listed}); nothing written")
+
+
+def _check_only(args):
+    """The checks of a request that need no integrands (they may not be derived yet)."""
+    digits, _, _ = _options(args)
+    if args.out is not None and not args.out.strip():
+        raise UsageError("--out needs a folder name")
+    if args.out:
+        try:
+            out = artifacts.check_side_output(args.out)
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        if out.exists() and not out.is_dir():
+            raise UsageError(f"--out {out} exists and is not a folder")
+    if args.prove:
+        _prove_bounds(digits)
+    return 0
+
+
 def coefficients_main(args):
+    if args.check_only:
+        return _check_only(args)
     req = _request(args)
-    from .coefficients import compute
+    progress = Progress()
+    try:
+        return _coefficients(args, req, progress)
+    finally:
+        progress.clear()
+
+
+def _coefficients(args, req, progress):
+    from .coefficients import compute, route_digits, short_of
     code = _code_hash()
     key_inputs = {"digits": req["digits"], "drag": str(req["drag"]), "names": req["names"],
                   "only": req["only"], "shear_free": req["shear_free"], "route": req["route"],
                   "integrands_sha256": req["sha"], "code": code, "prove": bool(args.prove)}
+    if args.cross_route:     # only then, so the keys of earlier runs stay valid
+        key_inputs["cross_route"] = True
     key = artifacts.sha256_json(key_inputs)
     cache_root = (req["out"] / "cache") if req["out"] is not None else artifacts.CACHE
     cache_path = cache_root / f"coefficients-{key[:24]}.json"
@@ -235,20 +373,39 @@ def coefficients_main(args):
     if not cached:
         t0 = time.perf_counter()
         result = compute(req["names"], req["digits"], req["drag"], req["doc"],
-                         shear_free=req["shear_free"], route=req["route"])
+                         shear_free=req["shear_free"], route=req["route"], progress=progress)
+        short = short_of(result)
+        if short:
+            # fewer digits than asked for are not a result: nothing is written or cached
+            progress.clear()
+            wp = result.working_precisions
+            sys.stderr.write("numerics: error: " + _shortfall(
+                short, req["digits"], f"two working precisions (up to dps {wp[0]} vs {wp[1]}) "
+                "agree on") + "\n")
+            return 1
+        if args.cross_route:
+            progress("the other route")
+            agree = route_digits(result, req["doc"], req["drag"], req["route"], progress=progress)
+            for k, n in agree.items():
+                result.values[k]["evidence"]["two_routes"] = n
         doc = _document(req, result, code)
         if args.prove:
+            progress("ball arithmetic proof")
             doc["provenance"]["proof"] = _proof(result, req)
+            progress.clear()
+            for k, rec in doc["provenance"]["proof"]["values"].items():
+                doc["values"][k]["evidence"]["proven"] = rec["proven"]
             if not doc["provenance"]["proof"]["ok"]:
                 # digits that ball arithmetic does not prove are not written anywhere
-                sys.stderr.write("numerics: error: ball arithmetic does not prove the reported "
-                                 "digits; nothing written\n")
+                sys.stderr.write(f"numerics: error: {_unproven(doc['provenance']['proof'])}; "
+                                 "nothing written\n")
                 return 1
         seconds = time.perf_counter() - t0
+        progress.clear()
         artifacts.atomic_write_json(cache_path, doc)
     written = None
     if req["out"] is not None:
-        written = req["out"] / "coefficients.json"
+        written = req["out"] / req.get("filename", "coefficients.json")
         if not artifacts.write_if_changed(written, artifacts.json_bytes(doc)):
             written = f"{written} (unchanged)"
     if args.json:
@@ -266,6 +423,21 @@ def coefficients_main(args):
     return 0
 
 
+def _unproven(proof):
+    """What a failed proof record leaves unproven, in one line.
+
+    >>> _unproven({"values": {"beta": {"claimed": 50, "proven": 31, "ok": False}},
+    ...            "claims": [{"claim": "first crossing", "proven": False}]})
+    'ball arithmetic does not prove beta (31 of 50 digits proven); not proven: first crossing'
+    """
+    values = [f"{k} ({rec['proven']} of {rec['claimed']} digits proven)"
+              for k, rec in proof["values"].items() if not rec["ok"]]
+    claims = [c["claim"] for c in proof.get("claims", []) if not c["proven"]]
+    parts = (["ball arithmetic does not prove " + ", ".join(values)] if values else []) + \
+            (["not proven: " + "; ".join(claims)] if claims else [])
+    return "; ".join(parts) or "the proof failed"
+
+
 def _proof(result, req):
     """The third rung of the verification ladder: rigorous enclosures of every reported value."""
     try:
@@ -275,16 +447,9 @@ def _proof(result, req):
     return balls.proof_record(result, req["doc"], req["drag"])
 
 
-def _short(text, n):
-    """A verified decimal string shown to n significant digits (never more than it carries)."""
-    from mpmath import mp
-    with mp.workdps(len(text) + 5):
-        return mp.nstr(mp.mpf(text), n, strip_zeros=False, min_fixed=-6, max_fixed=6)
-
-
 def drag_table_main(args):
     """Print the README's drag-law table: every entry computed here, with its verified digits."""
-    from .coefficients import compute, parse_drag
+    from .coefficients import parse_drag
     digits = _digits(args.digits)
     show = min(_digits(args.show), digits)
     try:
@@ -293,26 +458,50 @@ def drag_table_main(args):
         raise UsageError(str(exc)) from None
     if not drags:
         raise UsageError("--drags needs at least one value")
-    doc, _, _ = _load_integrands(args.integrands)
+    doc, source, _ = _load_integrands(args.integrands)
+    from .coefficients import resolve_request
+    for c in drags:     # every drag checked before the first is computed
+        try:
+            resolve_request(doc, ["alpha", "beta", "gamma", "xi_par", "xi_perp"], c)
+        except ValueError as exc:
+            raise UsageError(f"{source}: {exc}") from None
+    progress = Progress()
+    try:
+        return _drag_table(doc, drags, digits, show, progress)
+    finally:
+        progress.clear()
+
+
+def _drag_table(doc, drags, digits, show, progress):
+    from mpmath import mp
+
+    from .coefficients import compute, format_normwise, short_of
     names = ["alpha", "beta", "gamma", "xi_par", "xi_perp"]
     rows, least = [], digits
     for c in drags:
+        progress(f"drag c = {c}")
         r = compute(names, digits, c, doc)
+        short = short_of(r)
+        if short:
+            progress.clear()
+            sys.stderr.write(f"numerics: error: at drag c = {c}: " + _shortfall(
+                short, digits, "two working precisions agree on") + "\n")
+            return 1
         cells = []
         for k in names:
-            v = r.values[k]
-            least = min(least, v["digits"])
-            n = min(show, v["digits"])
-            if n == 0:          # e.g. a part that vanishes at this c: nothing verified to show
-                cells.append("(no digit verified)")
-                continue
-            im = _short(v["im"], n)
+            least = min(least, r.values[k]["digits"])
+            # shown from the computed value itself: rounding the written digits again could
+            # move a last digit (double rounding)
+            with mp.workdps(r.working_precisions[1]):
+                re, im = format_normwise(r.raw[k], show)
             sign = "-" if im.startswith("-") else "+"
-            cells.append(f"{_short(v['re'], n)} {sign} {im.lstrip('-')}i")
+            cells.append(f"{re} {sign} {im.lstrip('-')}i")
         rows.append(f"| {c} | " + " | ".join(cells) + " |")
+    progress.clear()
     sys.stdout.write(f"| c | {' | '.join(names)} |\n|" + "---|" * (len(names) + 1) + "\n")
     sys.stdout.write("\n".join(rows) + "\n")
-    sys.stdout.write(f"({show} significant digits shown; at least {least} verified for every entry)\n")
+    sys.stdout.write(f"({show} digits shown, normwise; at least {least} verified for every entry "
+                     "by two working precisions)\n")
     return 0
 
 

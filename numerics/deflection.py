@@ -2,8 +2,10 @@
 
     ell'''' + F ell'' = s,   ell(0) = ell'(0) = ell''(1) = ell'''(1) = 0.          (eq. steady bvp)
 
-The printed closed form (eq. ell solution) cancels catastrophically as F -> 0 (terms ~ F^(-5/2)
-for a result ~ 1) and near s = 0.  With kappa = sqrt(F) and the entire functions
+The problem is stated once, in :data:`problem.DEFLECTION`; :func:`ell_modes` (the exact form the
+quadratures use) solves it from that data.  The printed closed form (eq. ell solution) lives only
+in the cross-check (``crosscheck.appendix_integrands.ell_closed_form``); it cancels
+catastrophically as F -> 0 (terms ~ F^(-5/2) for a result ~ 1) and near s = 0.  With kappa = sqrt(F) and the entire functions
 
     E_m(y) = sum_n (-1)^n y^(2n) / (2n + m)!      (E_1 = sinc, E_2 = C = (1 - cos y)/y^2,
                                                    E_3 = S = (y - sin y)/y^3, E_4 = (cos y - 1 + y^2/2)/y^4,
@@ -28,6 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from mpmath import mp
+
+import problem as P
 
 __all__ = ["ell", "ell_derivative", "ell_mp", "ell_tip", "ell_closed_form_mp", "ell_modes", "EllModes"]
 
@@ -189,22 +193,22 @@ def ell_mp(s, F):
 def ell_closed_form_mp(s, F):
     """The paper's printed closed form, eq. (ell solution), evaluated as written (F > 0).
 
-    Cancels catastrophically for small F (digits lost ~ log10(F^(-5/2))): only for cross-checks
-    at generous precision.
+    The formula is stated once, in :func:`crosscheck.appendix_integrands.ell_closed_form` (the
+    cross-check); this is that function at derivative order 0, kept for the benchmark and stress
+    scripts.  It cancels catastrophically for small F (digits lost ~ log10(F^(-5/2))): only for
+    cross-checks at generous precision.
     """
-    F = mp.mpf(F)
-    s = mp.mpf(s)
-    k = mp.sqrt(F)
-    return (s ** 3 / (6 * F) - mp.cos(k) / F ** 2 * (1 + s) + mp.cos(k * (1 - s)) / F ** 2
-            + mp.sin(k) / F ** mp.mpf(2.5) * (1 - F * s) - mp.sin(k * (1 - s)) / F ** mp.mpf(2.5))
+    from crosscheck.appendix_integrands import ell_closed_form
+    return ell_closed_form(mp.mpf(F))(mp.mpf(s), 0)
 
 
 @dataclass(frozen=True)
 class EllModes:
-    """ell_c(s) = sum_k poly[k] s^k + sum_j coefs[j] exp(roots[j] s) (eq. ell solution app).
+    """ell_c(s) = sum_k poly[k] s^k + sum_j coefs[j] exp(roots[j] s) (the form of eq. ell solution app).
 
-    poly: real mpf, ascending powers (degree 3, poly[2] = 0); roots = (i kappa, -i kappa),
-    kappa = sqrt(Fc); coefs = (c_plus, c_minus) with c_minus = conj(c_plus).
+    poly: real mpf, ascending powers (degree 3 here: a particular polynomial plus the constant and
+    linear homogeneous solutions); roots = (i kappa, -i kappa), kappa = sqrt(Fc);
+    coefs = (c_plus, c_minus) with c_minus = conj(c_plus).
     """
     poly: tuple
     roots: tuple
@@ -220,17 +224,38 @@ class EllModes:
         return pol + mp.fsum(c * r ** k * mp.exp(r * s) for r, c in zip(self.roots, self.coefs))
 
 
+def _deflection_problem():
+    """:data:`problem.DEFLECTION`, checked to be ell'''' + a2 ell'' = source (the structure
+    :func:`ell_modes` uses: characteristic roots 0, 0, +-i sqrt(a2))."""
+    prob = P.DEFLECTION
+    if not (prob.order == 4 and P.is_even(prob) and not prob.ode[0] and prob.ode[2] == P.F):
+        raise NotImplementedError("ell_modes needs ell'''' + F ell'' = source(s)")
+    return prob
+
+
+def _rational(q):
+    """A Fraction of the problem data as an mpf."""
+    return mp.mpf(q.numerator) / q.denominator
+
+
+def _monomial(j):
+    """d(k, x) of s^j."""
+    return lambda k, x: mp.ff(j, k) * x ** (j - k) if k <= j else mp.mpf(0)
+
+
 def ell_modes(Fc):
-    """Exact exponential form of ell_c (eq. ell solution app), for exponential-polynomial quadrature.
+    """Exact exponential form of ell_c, solved from its boundary-value problem (eq. steady bvp,
+    :data:`problem.DEFLECTION`), for exponential-polynomial quadrature.
 
-    Expanding cos/sin[kappa (1 - s)] in e^(+- i kappa s):
+    ell'''' + F ell'' = s has characteristic roots 0, 0, +-i kappa (kappa = sqrt(F)), so
 
-        ell_c = s^3/(6F) + [sin(kappa)/F^(5/2) - cos(kappa)/F^2] - [cos(kappa)/F^2 + sin(kappa)/F^(3/2)] s
-                + c_plus e^(i kappa s) + c_minus e^(-i kappa s),
-        c_plus = e^(-i kappa) (1 - i/kappa) / (2F^2),   c_minus = conj(c_plus).
+        ell_c = p(s) + c_0 + c_1 s + A cos(kappa s) + B sin(kappa s),
 
-    Requires Fc > 0 (the form is singular at F = 0); no cancellation problem at Fc ~ 40.
-    Computed with 10 guard digits, returned at the caller's precision.
+    p the polynomial particular solution (:func:`problem.particular_polynomial`: s^3/(6F)); the
+    four boundary conditions (:func:`problem.boundary_system`) give a real 4x4 system for
+    (c_0, c_1, A, B), solved with 10 guard digits; then c_plus = (A - iB)/2, c_minus = conj(c_plus).
+    The data are real, so the solution is real and c_minus = conj(c_plus) holds exactly.
+    Requires Fc > 0 (at F = 0 the roots merge); well conditioned at Fc ~ 40.
 
     >>> from mpmath import mp
     >>> with mp.workdps(30):
@@ -242,12 +267,22 @@ def ell_modes(Fc):
     F = mp.mpf(Fc)
     if not mp.isfinite(F) or F <= 0:
         raise ValueError(f"ell_modes needs a finite Fc > 0, got {Fc!r}")
+    prob = _deflection_problem()
     with mp.workdps(dps + 10):
         F = mp.mpf(F)
         k = mp.sqrt(F)
-        c, s_ = mp.cos(k), mp.sin(k)
-        poly = (s_ / F ** mp.mpf(2.5) - c / F ** 2, -(c / F ** 2 + s_ / F ** mp.mpf(1.5)), mp.mpf(0), 1 / (6 * F))
-        cp = mp.exp(mp.mpc(0, -k)) * (1 - mp.mpc(0, 1) / k) / (2 * F ** 2)
+        env = {"F": F}
+        poly = [mp.mpf(c) for c in P.particular_polynomial(prob, env, number=_rational)]
+        part = lambda d, x: mp.fsum(_monomial(j)(d, x) * c for j, c in enumerate(poly))  # noqa: E731
+        basis = [_monomial(0), _monomial(1),
+                 lambda d, x: k ** d * mp.cos(k * x + d * mp.pi / 2),
+                 lambda d, x: k ** d * mp.sin(k * x + d * mp.pi / 2)]
+        rows, rhs = P.boundary_system(prob, basis, part, env, number=_rational)
+        c0, c1, A, B = mp.lu_solve(mp.matrix(rows), mp.matrix(rhs))
+        poly = poly + [mp.mpf(0)] * max(0, 2 - len(poly))
+        poly[0] += c0
+        poly[1] += c1
+        cp = mp.mpc(A, -B) / 2
         roots = (mp.mpc(0, k), mp.mpc(0, -k))
         coefs = (cp, mp.conj(cp))
     with mp.workdps(dps):

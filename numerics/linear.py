@@ -7,6 +7,10 @@ free follower-force tip r''(1) = r'''(1) = 0.  Modes e^(lambda t) varphi(s) solv
 
 whose characteristic roots are +-k1, +-k2 with k^2 = z, z^2 + F z + lambda = 0.
 
+The ODE, its boundary conditions and normalisation, and those of the adjoint, are read from
+:mod:`problem` (the one place that states them): boundary rows, the dispersion determinant and the
+collocation matrices are built from that data.
+
 Everything here is mpmath at the caller's precision (``mp.workdps`` contexts; guard digits are
 added internally and results are rounded to the caller's precision on return).  A double-precision
 Chebyshev collocation of the fourth-order problem only supplies starting points, so no eigenvalue
@@ -22,13 +26,14 @@ import functools
 import math
 from dataclasses import dataclass
 
-import mpmath
 import numpy as np
 from mpmath import mp
 
+import problem as P
+
 __all__ = [
     "Modes", "Threshold", "dispersion", "eigenvalues", "threshold", "eigenfunction", "adjoint",
-    "adjoint_derivative_conj", "characteristic_roots", "residuals",
+    "adjoint_derivative_conj", "characteristic_roots", "residuals", "tip_determinant",
 ]
 
 _GUARD = 20  # decimal guard digits carried inside every high-precision computation
@@ -102,10 +107,41 @@ def _cancellation_digits(lam, F):
 # ----------------------------------------------------------------------------------------------
 # dispersion relation
 # ----------------------------------------------------------------------------------------------
+def _check_even_clamped(prob):
+    """The divided-difference route needs what it uses: an even fourth-order ODE whose f-term is
+    the eigenvalue (characteristic polynomial z^2 + F z + lambda in z = k^2), the clamp
+    f(0) = f'(0) = 0 (clamped solutions spanned by g', g) and two conditions at the tip."""
+    if not (prob.order == 4 and P.is_even(prob) and prob.ode[0] == P.LAMBDA and prob.ode[2] == P.F
+            and sorted(P.clamp_orders(prob)) == [0, 1] and len(P.tip_rows(prob)) == 2):
+        raise NotImplementedError(f"{prob.name}: only f'''' + F f'' + lambda f = 0 with the clamp "
+                                  "f(0) = f'(0) = 0 and two tip conditions is implemented")
+
+
+def tip_determinant(g, lam, F, prob=None):
+    """det [B_i(h_j)]: the tip conditions B_1, B_2 (at s = 1) of ``prob`` (default
+    :data:`problem.MODE`) applied to the clamped solutions h_1 = g', h_2 = g, where
+    g = (g(1), g'(1), g''(1), g'''(1)) are values of the fundamental solution (g(0) = g'(0) =
+    g''(0) = 0, g'''(0) = 1); higher derivatives come from the ODE.  Plain arithmetic only, so
+    mpmath numbers, flint balls and jets all work.
+
+    >>> print(tip_determinant((0, 0, 1, 2), 3, 5))     # g'''^2 - g'' g'''' = 4 - 1 (-5)
+    9
+    """
+    prob = P.MODE if prob is None else prob
+    env = {"F": F, "lambda": lam}
+    rows = P.tip_rows(prob)
+    top = max(k for bc in rows for k in bc.orders) + 2
+    vals = list(g)
+    while len(vals) < top:      # g^(n) from the ODE differentiated n - 4 times
+        vals.append(P.higher_derivative(prob, vals[-4:], env))
+    h = (lambda k, x: vals[k + 1], lambda k, x: vals[k])
+    (r00, r01), (r10, r11) = [[P.bc_value(bc, hj, env) for hj in h] for bc in rows]
+    return r00 * r11 - r01 * r10
+
+
 def _dispersion_raw(lam, F):
     a, b = _z_roots(lam, F)
-    g0, _g1, g2, g3 = _divided_differences(a, b)
-    return g3 * g3 + F * g2 * g2 + lam * g0 * g2
+    return tip_determinant(_divided_differences(a, b), lam, F)
 
 
 def dispersion(lam, F):
@@ -113,8 +149,9 @@ def dispersion(lam, F):
 
     With the fundamental solution g of varphi'''' + F varphi'' + lambda varphi = 0
     (g(0) = g'(0) = g''(0) = 0, g'''(0) = 1), the clamped solutions are c2 g' + c3 g, and the
-    free-tip conditions varphi''(1) = varphi'''(1) = 0 (eq. phi def text) give the 2x2 boundary
-    determinant (the reduced form of the 4x4 one)
+    free-tip conditions varphi''(1) = varphi'''(1) = 0 (eq. phi def text, read from
+    :data:`problem.MODE` by :func:`tip_determinant`) give the 2x2 boundary determinant (the
+    reduced form of the 4x4 one)
 
         D = g'''(1)^2 - g''(1) g''''(1) = g'''(1)^2 + F g''(1)^2 + lambda g(1) g''(1),
 
@@ -139,6 +176,7 @@ def dispersion(lam, F):
     """
     F = _check_F(F)
     lam = mp.mpc(lam)
+    _check_even_clamped(P.MODE)
     extra = _cancellation_digits(lam, F)
     with mp.workdps(mp.dps + _GUARD + extra):
         val = _dispersion_raw(mp.mpc(lam), mp.mpf(F))
@@ -168,21 +206,27 @@ def _collocation_size(F):
 def _collocation_eigenvalues(F, N=None):
     """Eigenvalues lambda of -(D^4 + F D^2) with the clamp/free-tip BCs, double precision.
 
-    The four boundary conditions eliminate the unknowns at the two outermost nodes at each end.
+    The four boundary conditions (:data:`problem.MODE`, two at each end) eliminate the unknowns
+    at the two outermost nodes at each end.
     """
     F = float(F)
     if N is None:
         N = _collocation_size(F)
-    x, D1 = _cheb(N)
-    s = (x + 1) / 2  # s descends from 1 (index 0) to 0 (index N)
+    x, D1 = _cheb(N)      # x = 2 s - 1: s descends from 1 (index 0) to 0 (index N)
     D1 = 2.0 * D1
     D2 = D1 @ D1
     D3 = D2 @ D1
     D4 = D2 @ D2
-    L = -(D4 + F * D2)
-    e = np.eye(N + 1)
-    # rows: varphi(0), varphi'(0), varphi''(1), varphi'''(1)
-    Cm = np.vstack([e[N], D1[N], D2[0], D3[0]])
+    prob = P.MODE
+    if prob.ode[0] != P.LAMBDA or any(n.startswith("lambda") for c in prob.ode[1:]
+                                      for _, names in c.terms for n in names):
+        raise NotImplementedError("collocation needs an ODE whose only eigenvalue term is lambda f")
+    env = {"F": F}
+    Dk = [np.eye(N + 1), D1, D2, D3, D4]
+    L = -sum(P.value(c, env) * Dk[k] for k, c in enumerate(prob.ode) if k and c)
+    # boundary rows from the problem's conditions: s = 0 is node N, s = 1 is node 0
+    Cm = np.vstack([sum(P.value(c, env) * Dk[k][N if bc.point == 0 else 0] for c, k in bc.terms)
+                    for bc in prob.bcs])
     bidx = np.array([0, 1, N - 1, N])
     iidx = np.arange(2, N - 1)
     elim = -np.linalg.solve(Cm[:, bidx], Cm[:, iidx])  # u_b = elim @ u_i
@@ -425,6 +469,11 @@ def _bc_row(roots, order, point):
     return [r ** order * mp.exp(r * point) for r in roots]
 
 
+def _terms(bc, env):
+    """A :class:`problem.BC` as the (coefficient, order, point) terms of :func:`_solve_modes`."""
+    return [(P.value(c, env), k, bc.point) for c, k in bc.terms]
+
+
 def _solve_modes(roots, conditions, normalisation):
     """Coefficients of sum c_j e^(r_j s) from 4 homogeneous BCs (singular at an eigenvalue) and
     one normalisation; the homogeneous BC whose removal leaves the best-conditioned 4x4 system
@@ -476,8 +525,9 @@ def eigenfunction(Fc, omega):
     with mp.workdps(dps + _GUARD):
         k1, k2 = characteristic_roots(F, omega)
         roots = [k1, -k1, k2, -k2]
-        conds = [[(1, 0, 0)], [(1, 1, 0)], [(1, 2, 1)], [(1, 3, 1)]]
-        coefs = _solve_modes(roots, conds, [(1, 0, 1)])
+        env = {"F": mp.mpf(F), "lambda": mp.mpc(0, omega)}
+        conds = [_terms(bc, env) for bc in P.MODE.bcs]
+        coefs = _solve_modes(roots, conds, _terms(P.MODE.normalisation, env))
     with mp.workdps(dps):
         return Modes(tuple(+r for r in roots), tuple(+c for c in coefs))
 
@@ -503,8 +553,9 @@ def adjoint(Fc, omega):
         F = mp.mpf(F)
         k1, k2 = characteristic_roots(F, omega)
         roots = [mp.conj(k1), -mp.conj(k1), mp.conj(k2), -mp.conj(k2)]
-        conds = [[(1, 1, 0)], [(1, 2, 0)], [(1, 0, 1)], [(1, 3, 1), (F, 1, 1)]]
-        coefs = _solve_modes(roots, conds, [(1, 0, 0)])
+        env = {"F": F, "lambda*": mp.mpc(0, -mp.mpf(omega))}
+        conds = [_terms(bc, env) for bc in P.ADJOINT.bcs]
+        coefs = _solve_modes(roots, conds, _terms(P.ADJOINT.normalisation, env))
     with mp.workdps(dps):
         return Modes(tuple(+r for r in roots), tuple(+c for c in coefs))
 
@@ -523,20 +574,18 @@ def adjoint_derivative_conj(Fc, omega):
 def residuals(modes, Fc, omega, kind):
     """Max ODE residual and the boundary residuals of a :class:`Modes`.
 
-    kind: "varphi" (eq. phi def text), "adjoint" (eq. adjoint def) or "psi" (conj(phi)').
-    The ODE residual is max_j |c_j (r_j^4 + Fc r_j^2 +- i omega)| (exact for exponential sums);
-    BC residuals are the values of the boundary operators (and the normalisation minus 1).
-    Returns a dict {"ode": mpf, "bc": [mpf, ...]}.
+    kind: "varphi" (eq. phi def text, :data:`problem.MODE`), "adjoint" (eq. adjoint def,
+    :data:`problem.ADJOINT`) or "psi" (conj(phi)', :func:`problem.derivative_problem` of the
+    adjoint).  The ODE residual is max_j |c_j p(r_j)|, p(r) the ODE applied to e^(r s) over
+    e^(r s) (exact for exponential sums); the BC residuals are |left-hand side - value| of every
+    condition, the normalisation last.  Returns a dict {"ode": mpf, "bc": [mpf, ...]}.
     """
+    prob = {"varphi": P.MODE, "adjoint": P.ADJOINT, "psi": None}[kind]
+    if prob is None:
+        prob = P.derivative_problem(P.ADJOINT)
     F = mp.mpf(Fc)
     w = mp.mpf(omega)
-    sign = {"varphi": 1, "psi": 1, "adjoint": -1}[kind]
-    ode = max(abs(c * (r ** 4 + F * r ** 2 + sign * mp.mpc(0, w))) for r, c in zip(modes.roots, modes.coefs))
-    m = modes
-    if kind == "varphi":
-        bc = [m(0), m(0, 1), m(1, 2), m(1, 3), m(1) - 1]
-    elif kind == "adjoint":
-        bc = [m(0, 1), m(0, 2), m(1), m(1, 3) + F * m(1, 1), m(0) - 1]
-    else:
-        bc = [m(0), m(0, 1), m(1, 2) + F * m(1), m(1, 3) + F * m(1, 1)]
+    env = {"F": F, "lambda": mp.mpc(0, w), "lambda*": mp.mpc(0, -w)}
+    ode = max(abs(c * P.ode_residual_coefficient(prob, r, env)) for r, c in zip(modes.roots, modes.coefs))
+    bc = [P.bc_value(b, lambda k, x: modes(x, k), env) - b.value for b in prob.conditions]
     return {"ode": ode, "bc": [abs(b) for b in bc]}

@@ -44,7 +44,7 @@ __all__ = [
 
 FIELDS = ("varphi", "varphi_conj", "adjoint", "adjoint_conj", "ell")
 SYMBOLS = ("Fc", "omega", "c")
-COEFFICIENTS = ("Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp")
+COEFFICIENTS = ("Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp", "kappa")
 _OPS = ("num", "I", "sym", "var", "f", "add", "mul", "pow", "conj", "int")
 
 

@@ -29,15 +29,22 @@ def test_every_module_registered_exists_and_has_results():
         assert report.summary(name) is not None, f"bench/results has no summary of {name}"
 
 
-@pytest.mark.parametrize("name", sorted(report.PARSERS))
+def _parsed_summaries():
+    """Modules whose committed summary is parsed from their .md (the others write their own)."""
+    return sorted(n for n in report.PARSERS
+                  if json.loads((RESULTS / f"{n}.json").read_text())["source"]
+                  == report.PARSED.format(name=n))
+
+
+def test_every_parsed_module_has_its_results():
+    for name in report.PARSERS:
+        assert (RESULTS / f"{name}.md").exists() and (RESULTS / f"{name}.json").exists(), name
+
+
+@pytest.mark.parametrize("name", _parsed_summaries())
 def test_committed_json_is_the_parsed_md(name):
     """The JSON next to a parsed .md says what the .md says (no stale summary committed)."""
-    js = RESULTS / f"{name}.json"
-    if not (RESULTS / f"{name}.md").exists():
-        pytest.skip(f"no bench/results/{name}.md")
-    doc = json.loads(js.read_text())
-    if doc["source"] != report.PARSED.format(name=name):
-        pytest.skip(f"bench/{name}.py writes its own summary")
+    doc = json.loads((RESULTS / f"{name}.json").read_text())
     assert doc == report.summary(name)
 
 

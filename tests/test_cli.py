@@ -34,7 +34,7 @@ def test_prints_verified_digits_and_writes_the_contract_json(tmp_path):
     lines = r.stdout.splitlines()
     names = [ln.split("=")[0].strip() for ln in lines if "=" in ln]
     assert names == ["Fc", "omega", "Lambda", "alpha", "beta", "gamma", "xi_par", "xi_perp"]
-    assert all("[50 digits verified: dps 60 vs 70]" in ln for ln in lines if "=" in ln)
+    assert all("[50 digits: two precisions agree (dps 60 vs 70)]" in ln for ln in lines if "=" in ln)
     doc = json.loads((tmp_path / "coefficients.json").read_text())
     assert doc["schema"] == 1
     assert doc["inputs"]["digits"] == 50 and doc["inputs"]["drag"] == "1/2"
@@ -204,3 +204,83 @@ def test_main_job_restored_from_cache_leaves_the_file_untouched():
     assert r.returncode == 0, r.stderr
     assert "unchanged" in r.stderr
     assert (tracked.read_bytes(), tracked.stat().st_mtime_ns) == before
+
+
+def _interrupt_after(args, seconds, cwd=ROOT):
+    """Start ``python -m <args>``, send SIGINT after ``seconds``; (returncode, stdout, stderr)."""
+    import signal
+    import time
+    proc = subprocess.Popen([PY, "-m", *args], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    time.sleep(seconds)
+    assert proc.poll() is None, "finished before it could be interrupted"
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    return proc.returncode, out, err
+
+
+@pytest.mark.parametrize("args", [
+    ["numerics", "coefficients", "--route", "quad", "--digits", "40"],
+    ["numerics", "coefficients", "--digits", "10000", "--only", "xi_perp"],
+    ["derivation", "coefficients", "--route", "quad", "--digits", "40"],   # the alias (exec)
+])
+def test_ctrl_c_is_one_line_exit_130_nothing_written(tmp_path, args):
+    out = tmp_path / "out"
+    rc, stdout, stderr = _interrupt_after([*args, "--out", str(out)], 2.5)
+    assert rc == 130, stderr
+    assert stderr.strip().splitlines() == ["interrupted; nothing written"], stderr
+    assert stdout == "" and not out.exists()
+
+
+def test_ctrl_c_during_a_forced_derivation(tmp_path):
+    out = tmp_path / "out"
+    rc, stdout, stderr = _interrupt_after(["derivation", "derive", "--force", "--out", str(out)], 3)
+    assert rc == 130, stderr
+    assert "Traceback" not in stderr
+    # the stage lines with timings stay (a log, not progress); the last line says what happened
+    assert stderr.strip().splitlines()[-1] == "interrupted; nothing written", stderr
+    assert not [p for p in out.rglob("*") if p.is_file()]
+
+
+def test_no_progress_line_when_stderr_is_not_a_terminal(tmp_path):
+    r = run("coefficients", "--digits", "20", "--only", "gamma", "--out", str(tmp_path))
+    assert r.returncode == 0
+    assert "\r" not in r.stderr and r.stderr.strip().splitlines() == [
+        f"numerics: wrote {tmp_path / 'coefficients.json'}"]
+
+
+def test_progress_is_drawn_on_a_terminal(tmp_path):
+    """Under a pseudo-terminal, one overwritten (\\r) line per step with the elapsed time."""
+    import pty
+    code = ("import sys; from numerics import cli; "
+            f"sys.exit(cli.main(['coefficients', '--digits', '20', '--only', 'gamma', '--out', {str(tmp_path)!r}]))")
+    master, slave = pty.openpty()
+    proc = subprocess.Popen([PY, "-c", code], cwd=ROOT, stdout=subprocess.PIPE, stderr=slave)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    proc.wait(timeout=120)
+    os.close(master)
+    err = b"".join(chunks).decode()
+    assert proc.returncode == 0
+    assert "\rnumerics: dps 30: gamma (1/1)" in err.replace("\x1b[K", "") and " s]" in err
+
+
+def test_every_option_has_help():
+    for parser in _parsers():
+        for action in parser._actions:
+            assert action.help, (parser.prog, action.option_strings)
+
+
+def _parsers():
+    from derivation import derive
+    p = cli._parser()
+    subs = [a for a in p._actions if a.__class__.__name__ == "_SubParsersAction"]
+    return [p, derive._parser(), *[s for a in subs for s in a.choices.values()]]

@@ -3,7 +3,6 @@ shear), exact Jacobian, derived linearisation equal to eq. (linearised about qua
 symmetries and invariance of section 4.2, scenes, build cache and errors."""
 import importlib.util
 import json
-import os
 from pathlib import Path
 
 import numpy as np

@@ -62,8 +62,7 @@ def printed(tmp_path_factory):
     out = {}
     for scene in sources.SCENES:
         kernel = GENERATED / f"kernel_{scene}.c"
-        if not kernel.exists():
-            pytest.skip(f"{kernel.name} not emitted yet (make derive)")
+        assert kernel.exists(), f"{kernel.name} is missing: the main job (make derive) emits it"
         d = _dim(scene)
         points = ", ".join("{" + ", ".join(repr(float(v)) for v in row[:d]) + "}"
                            for row in POINTS)

@@ -2,7 +2,6 @@
 nothing written; every option has help text; Ctrl-C is one line and exit status 130, with either
 no file or every file replaced; concurrent runs never leave a corrupt kernel."""
 import json
-import os
 import signal
 import subprocess
 import sys

@@ -1,7 +1,6 @@
 """Coefficients with verified digits (numerics/coefficients.py), driven by the reference trees
 (and by generated/integrands.json when the derivation has produced it)."""
 from fractions import Fraction
-from pathlib import Path
 
 import pytest
 from mpmath import mp
@@ -42,10 +41,10 @@ def test_precisions_15_50_200_1000_agree_on_common_digits(d15):
         for d, r in runs.items():
             for name, v in r.values.items():
                 assert v["digits"] == d, (d, name)
-                for part in ("re", "im"):
-                    if part in v:
-                        # each shorter result is the 1000-digit value rounded to its digits
-                        assert C.format_real(mp.mpf(best[name][part]), d) == v[part], (d, name, part)
+                # each shorter result is the 1000-digit value rounded to its digits (normwise)
+                real = "im" not in v
+                z = mp.mpf(best[name]["re"]) if real else mp.mpc(best[name]["re"], best[name]["im"])
+                assert C.format_normwise(z, d, real=real) == (v["re"], v.get("im")), (d, name)
 
 
 def test_closed_form_and_mpmath_quad_agree_to_18_digits_at_20():
@@ -99,9 +98,12 @@ def test_threshold_only_request_builds_no_fields(monkeypatch):
 
 def test_only_verified_digits_are_written(d15):
     for name, v in d15.values.items():
-        for part in ("re", "im"):
-            if part in v:
-                assert sig(v[part]) == v["digits"], (name, part)
+        parts = [v[p] for p in ("re", "im") if p in v]
+        # digits are counted normwise: the larger part carries them all, both parts are
+        # written to the same quantum (the same number of decimals)
+        assert max(sig(p) for p in parts) == v["digits"], name
+        assert len({len(p.partition(".")[2]) for p in parts}) == 1, name
+        assert v["evidence"] == {"two_precisions": v["digits"]}, name
     with mp.workdps(40):
         assert C.agreeing_digits(mp.mpf("1.23456"), mp.mpf("1.23457"), 30) == 5
         assert C.agreeing_digits(mp.mpc(1, "2.0001"), mp.mpc(1, "2.0002"), 30) == 4

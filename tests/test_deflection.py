@@ -129,3 +129,25 @@ def test_bad_input():
         D.ell(1.5, 1.0)
     with pytest.raises(ValueError):
         D.ell_modes(0)
+
+
+@pytest.mark.parametrize("F", ["0.5", "37.7", "400"])
+def test_first_integral_against_independent_quadrature(F):
+    """First integral of the BVP (eq. ellc relation): ell''' + F ell' = (s^2 - 1)/2 + F ell'(1).
+
+    Not circular: the left side is evaluated from the BVP solution (ell_modes, solved from
+    problem.DEFLECTION), while ell'(1) on the right is a direct mpmath quadrature of ell'' of the
+    printed closed form (the cross-check's copy), ell'(1) = int_0^1 ell''(t) dt."""
+    from crosscheck.appendix_integrands import ell_closed_form
+    with mp.workdps(40):
+        Fm = mp.mpf(F)
+        m = D.ell_modes(Fm)
+        printed = ell_closed_form(Fm)
+        tip_slope = mp.quad(lambda t: printed(t, 2), [0, 0.5, 1])
+        for x in (mp.mpf(0), mp.mpf("0.2"), mp.mpf("0.65"), mp.mpf(1)):
+            lhs = m(x, 3) + Fm * m(x, 1)
+            rhs = (x ** 2 - 1) / 2 + Fm * tip_slope
+            assert abs(lhs - rhs) < mp.mpf(10) ** -30 * (1 + abs(rhs))
+        # and it discriminates: a wrong constant (the s^2 + 1 variant) is far off
+        x = mp.mpf("0.3")
+        assert abs(m(x, 3) + Fm * m(x, 1) - ((x ** 2 + 1) / 2 + Fm * tip_slope)) > 0.5

@@ -111,7 +111,7 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, args, capsys):
     before = set(os.listdir(tmp_path))
     assert derive.main(list(args)) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("derive: error:")
+    assert len(err) == 1 and err[0].startswith("derivation: error:")
     assert set(os.listdir(tmp_path)) == before
 
 

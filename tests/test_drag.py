@@ -66,4 +66,4 @@ def test_command_line_records_the_drag(tmp_path):
     doc = json.loads((tmp_path / "coefficients.json").read_text())
     assert doc["inputs"]["drag"] == "3/10"
     assert all(v["digits"] == 30 for v in doc["values"].values())
-    assert "[30 digits verified" in proc.stdout
+    assert "[30 digits: two precisions agree" in proc.stdout

@@ -89,7 +89,6 @@ def test_verified_digits_follow_the_coefficients():
                 assert abs(v[k].value - ref[k].value) <= v[k].radius
 
 
-@pytest.mark.skipif(not DEFAULT_PATH.exists(), reason="generated/coefficients.json not built")
 def test_thresholds_30_digits_from_generated():
     c = load()
     v = cf.verified_thresholds(c)
@@ -321,7 +320,6 @@ def test_ellipse_geometry_against_sampled_orbit():
 # ---------------------------------------------------------------------------------------------
 # shapes, eq. (near onset with shear)
 # ---------------------------------------------------------------------------------------------
-@pytest.mark.skipif(not DEFAULT_PATH.exists(), reason="generated/coefficients.json not built")
 def test_shapes_clamped_and_tip():
     from dynamics import shapes
     c = load()

@@ -110,15 +110,12 @@ def test_module_entry_point(coef_file):
     assert p.returncode == 0 and "dF_W" in p.stdout and "digits verified" in p.stdout
 
 
-@pytest.mark.skipif(not (DEFAULT_PATH.parent / "amplitude_equation.json").exists(),
-                    reason="no generated/amplitude_equation.json for the kernel")
 def test_run_command(coef_file, capsys):
     assert cli.main(["--coefficients", coef_file, "run", "--dF", "1", "--G", "0", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["converged"] and doc["attractor"].endswith("circular whirling")
 
 
-@pytest.mark.skipif(not DEFAULT_PATH.exists(), reason="generated/coefficients.json not built")
 def test_figure5_written(tmp_path):
     from dynamics import figures
     from dynamics.coefficients import load

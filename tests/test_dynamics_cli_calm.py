@@ -19,7 +19,6 @@ from fixtures.paper_values import coefficients_document  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PAPER = coefficients_document()
-HAVE_KERNEL = (DEFAULT_PATH.parent / "amplitude_equation.json").exists()
 #: words that would betray an internal exception or a numpy warning on stderr
 LEAKS = ("Traceback", "Error:", "Warning", "NoConvergence", "LinAlg", "Exception")
 
@@ -66,8 +65,6 @@ EXTREME = [
 @pytest.mark.filterwarnings("error::RuntimeWarning")
 @pytest.mark.parametrize("argv", EXTREME)
 def test_extreme_inputs_answer_or_one_line(argv, capsys, tmp_path):
-    if argv[0] == "run" and not HAVE_KERNEL:
-        pytest.skip("no kernel")
     out_file = tmp_path / "doc.json"
     rc, out, err = _main(argv + ["--json", "--out", str(out_file)], capsys)
     assert rc in (0, 2), (argv, rc, err)
@@ -164,9 +161,8 @@ def test_global_options_before_or_after_the_command(coef_file, capsys):
 
 def test_inputs_echoed_alike_in_every_command(coef_file, capsys):
     docs = {"thresholds": ["thresholds", "--G", "1.2025"],
-            "states": ["states", "--dF", "0.02", "--G", "1.2025"]}
-    if HAVE_KERNEL:
-        docs["run"] = ["run", "--dF", "0.02", "--G", "1.2025"]
+            "states": ["states", "--dF", "0.02", "--G", "1.2025"],
+            "run": ["run", "--dF", "0.02", "--G", "1.2025"]}
     for name, argv in docs.items():
         rc, out, _ = _main(["--coefficients", coef_file] + argv + ["--json"], capsys)
         doc = json.loads(out)
@@ -204,7 +200,6 @@ def test_states_json_says_what_it_means(coef_file, capsys):
     assert beat["longitudinal beating"]["major_axis_angle_deg"] == 0.0
 
 
-@pytest.mark.skipif(not HAVE_KERNEL, reason="no kernel")
 def test_run_json_says_what_it_means(capsys):
     rc, out, _ = _main(["run", "--dF", "0.02", "--G", "1", "--json"], capsys)
     doc = json.loads(out)
@@ -245,11 +240,9 @@ def test_thresholds_say_their_evidence(coef_file, capsys):
     assert "interval arithmetic" in json.loads(out)["digits_basis"]
 
 
-@pytest.mark.skipif(not DEFAULT_PATH.exists(), reason="generated/coefficients.json not built")
 def test_proven_coefficients_say_so(capsys):
     data = json.loads(DEFAULT_PATH.read_text())
-    if not (data.get("provenance") or {}).get("proof", {}).get("ok"):
-        pytest.skip("the generated coefficients carry no proof")
+    assert data["provenance"]["proof"]["ok"]     # the main job proves its coefficients
     rc, out, _ = _main(["thresholds", "--json"], capsys)
     doc = json.loads(out)
     assert "proven by ball arithmetic" in doc["digits_basis"]
@@ -276,7 +269,6 @@ def test_drag_keys_and_command():
             coef_mod.parse_drag(bad)
 
 
-@pytest.mark.skipif(not DEFAULT_PATH.exists(), reason="generated/coefficients.json not built")
 def test_drag_of_the_main_job_uses_its_file(capsys, monkeypatch, tmp_path):
     monkeypatch.setattr(coef_mod, "CACHE_DIR", tmp_path)
     rc, out, err = _main(["thresholds", "--drag", "0.5", "--json"], capsys)
@@ -285,7 +277,6 @@ def test_drag_of_the_main_job_uses_its_file(capsys, monkeypatch, tmp_path):
     assert not any(tmp_path.iterdir())
 
 
-@pytest.mark.skipif(not (DEFAULT_PATH.parent / "integrands.json").exists(), reason="no integrands")
 def test_drag_computed_once_into_the_cache(capsys, monkeypatch, tmp_path):
     monkeypatch.setattr(coef_mod, "CACHE_DIR", tmp_path)
     rc, out, err = _main(["--drag", "0.3", "thresholds", "--json"], capsys)
@@ -336,7 +327,6 @@ def test_no_global_precision_set():
     assert p.returncode == 0 and p.stdout.split() == ["15", "15"], p.stderr
 
 
-@pytest.mark.skipif(not DEFAULT_PATH.exists(), reason="generated/coefficients.json not built")
 def test_on_a_threshold_a_state_is_marginal_not_just_stable(capsys):
     """On dF = dF_par the steady deflection's longitudinal rate is zero to rounding: said so;
     without shear the rotation about e_z is a symmetry, not a threshold: not marginal."""

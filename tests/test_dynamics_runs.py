@@ -10,7 +10,7 @@ import pytest
 
 from dynamics import closed_forms as cf
 from dynamics import runs
-from dynamics.coefficients import DEFAULT_PATH, from_dict, load
+from dynamics.coefficients import DEFAULT_PATH, load
 
 HERE = Path(__file__).resolve().parent
 from fixtures.paper_values import coefficients_document  # noqa: E402

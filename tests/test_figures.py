@@ -11,10 +11,7 @@ import re
 import numpy as np
 import pytest
 
-from dynamics.coefficients import DEFAULT_PATH
 
-pytestmark = pytest.mark.skipif(not DEFAULT_PATH.exists(),
-                                reason="generated/coefficients.json not built (make derive)")
 
 
 @pytest.fixture(scope="module")

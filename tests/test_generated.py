@@ -29,7 +29,7 @@ def _committed():
 
 def _essential(path):
     """An artefact's bytes, except where a coefficient run read its integrands from."""
-    if path.name == "coefficients.json":
+    if path.name.startswith("coefficients") and path.suffix == ".json":
         doc = json.loads(path.read_text())
         # where the integrands were read from is bookkeeping; which integrands (sha256) is not
         doc.get("inputs", {}).pop("integrands", None)
@@ -46,6 +46,15 @@ def regenerated(derived):
     _run("numerics", "coefficients", "--digits", str(committed["inputs"]["digits"]), *proved,
          "--integrands", str(out / "integrands.json"), "--out", str(out))
     _run("codegen", "emit", "--equation", str(out / "amplitude_equation.json"), "--out", str(out))
+    # the oscillatory-shear scenario's main-job files (derive, coefficients, forced kernel)
+    scn = "oscillatory-shear"
+    _run("derivation", "derive", "--scenario", scn, "--out", str(out), "--force")
+    osc = json.loads((GENERATED / "coefficients_oscillatory_shear.json").read_text())
+    _run("numerics", "coefficients", "--scenario", scn, "--digits", str(osc["inputs"]["digits"]),
+         *(["--prove"] if "proof" in osc["provenance"] else []),
+         "--integrands", str(out / "integrands_oscillatory_shear.json"), "--out", str(out))
+    _run("codegen.forced", "--equation", str(out / "amplitude_equation_oscillatory_shear.json"),
+         "--out", str(out))
     return out
 
 

@@ -20,7 +20,7 @@ FORBIDDEN = {
     "numerics": ["derivation", "codegen", "dynamics", "fullmodel"],
     "codegen": ["derivation", "numerics", "dynamics", "fullmodel", "crosscheck"],
     "dynamics": ["derivation", "fullmodel", "crosscheck"],
-    "fullmodel": ["derivation", "numerics", "codegen", "dynamics", "crosscheck"],
+    "fullmodel": ["derivation", "numerics", "codegen", "dynamics", "crosscheck", "problem"],
 }
 
 _PROBE = """

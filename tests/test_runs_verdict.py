@@ -25,11 +25,8 @@ import pytest
 from dynamics import cli
 from dynamics import closed_forms as cf
 from dynamics import runs
-from dynamics.coefficients import DEFAULT_PATH, load
+from dynamics.coefficients import load
 
-pytestmark = pytest.mark.skipif(
-    not (DEFAULT_PATH.exists() and (DEFAULT_PATH.parent / "amplitude_equation.json").exists()),
-    reason="needs generated/coefficients.json and the kernel's amplitude equation")
 
 DF = 0.01
 #: (threshold function, planar initial data, class below the switch, class above it)

@@ -150,7 +150,7 @@ def test_secularity_condition_holds_for_a_manufactured_solution():
             K = sp.expand(integrand)
             total = mp.mpf(0)
             for term in sp.Add.make_args(K):
-                coeff, rest = sp.Integer(1), sp.Integer(1)
+                coeff = sp.Integer(1)
                 k = None
                 for fac in sp.Mul.make_args(term):
                     if fac.has(S.adjointc):

@@ -18,7 +18,6 @@ from mpmath import mp
 
 from numerics import deflection as D
 from numerics import linear as L
-from dynamics.states import NoConvergence
 
 ROOT = Path(__file__).resolve().parent.parent
 EPS = np.finfo(float).eps
@@ -111,19 +110,23 @@ def test_threshold_digits_grow_with_precision():
 C_IM_BETA_ZERO_25 = "0.1243893689177089224166370"
 
 
-def test_guard_doubling_recovers_a_nearly_zero_imaginary_part():
+def test_a_nearly_zero_imaginary_part_costs_no_digit():
+    """|Im beta| ~ 4e-23 near c*: counted normwise, beta has its 30 digits at the first pair of
+    working precisions, and the vanishing part is written as zeros to the same quantum."""
     from numerics import coefficients as C
     from numerics import trees as T
     path = ROOT / "generated" / "integrands.json"
     doc = T.load(path)
     r = C.compute(["beta"], 30, C_IM_BETA_ZERO_25, doc)
-    assert len(r.attempts) >= 2                      # |Im beta| ~ 4e-23: first pair cannot agree
-    assert r.attempts[0]["digits"]["beta"] < 30 and r.values["beta"]["digits"] == 30
+    assert len(r.attempts) == 1 and r.values["beta"]["digits"] == 30
     ref = C.compute(["beta"], 80, C_IM_BETA_ZERO_25, doc)
     with mp.workdps(120):
-        assert C.format_real(mp.re(ref.raw["beta"]), 30) == r.values["beta"]["re"]
-        assert C.format_real(mp.im(ref.raw["beta"]), 30) == r.values["beta"]["im"]
+        assert C.format_normwise(ref.raw["beta"], 30) == (r.values["beta"]["re"],
+                                                          r.values["beta"]["im"])
         assert abs(mp.im(ref.raw["beta"])) < 1e-20
+    re_, im_ = r.values["beta"]["re"], r.values["beta"]["im"]
+    assert len(re_.partition(".")[2]) == len(im_.partition(".")[2])   # one quantum for both parts
+    assert im_.lstrip("-").startswith("0.0000000000000000000")      # |Im beta| < 1e-20 shown as such
 
 
 # ----------------------------------------------------------------------------------------------

@@ -1,0 +1,176 @@
+"""Benchmark of the full model in time: accuracy against cost, and the sweep's throughput.
+
+Writes bench/results/fullmodel_time.md with
+  1. convergence in space: the exact rotating whirl (no time error) at dF = 0.1 against N;
+  2. convergence in time and work-precision: Radau IIA runs started on the exact whirl of the same
+     N, error of the radius and of nu against the rotating-frame value, CPU time per unit time;
+  3. the resolution and step needed for 4 digits of the whirling radius at dF = 0.1;
+  4. the sweep's throughput (runs/s) on a LocalCluster of 1 and of 2 workers (tiny runs);
+and the summary bench/results/fullmodel_time.json (sections 3 and 4; see bench/report.py).
+Run: ``python -m bench.fullmodel_time`` from the project root (or via ``python -m bench``).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_v, "1")
+
+
+from artifacts import atomic_write_text  # noqa: E402
+from fullmodel import prediction as pred, readout, runs, sweep, whirling  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+DF = 0.1
+N_REF = 24
+#: "four digits of the whirling radius": total relative error (time + space) below this
+TOL_4_DIGITS = 5e-5
+
+
+def _row(quantity, value, target=None, met=None):
+    """A row of the summary (bench/report.py): display strings, met is None without a target."""
+    return {"quantity": quantity, "value": value, "target": target,
+            "met": None if target is None else bool(met)}
+
+
+def space_table(co, Ns=(12, 14, 16, 20, 24, 28)):
+    """(N, rho, nu, relative errors against the finest N) of the exact rotating whirl."""
+    vals = [(N,) + runs.exact_whirling(N, DF, co) for N in Ns]
+    rho_ref, nu_ref = vals[-1][1], vals[-1][2]
+    return [(N, rho, nu, abs(rho / rho_ref - 1), abs(nu / nu_ref - 1)) for N, rho, nu in vals]
+
+
+def timed_run(co, N, spp, t_end=2.0):
+    """Run from the exact whirl at resolution N for t_end; errors against that whirl."""
+    rho_ex, nu_ex = runs.exact_whirling(N, DF, co)
+    lam, vx, vy = runs.linear_modes(N, co.Fc, co.omega)
+    modes = (runs.model.straight_state(N, co.Fc), None, None, lam, vx, vy, None)
+    u, Om, F = whirling.whirling_state(N, rho_ex, runs.DRAG_C, co.Fc, co.omega, modes)
+    E = whirling.rotation_matrix(N)
+    cfg = runs.RunConfig(N=N, steps_per_period=spp, t_end=t_end, settle_tol=1e-14,
+                         window_periods=8)
+    t0 = time.process_time()
+    r = runs.run(F - co.Fc, 0.0, cfg, co=co, keep_orbit=True, start_state=(u, Om * (E @ u)))
+    cpu = time.process_time() - t0
+    hist = readout.amplitude_history(r["orbit"]["t"], r["orbit"]["X"], co.omega, periods=8)
+    sv = readout.settled_values(hist)
+    return {"N": N, "spp": spp, "rho": sv["semi_major"], "nu": sv["nu"],
+            "err_time_rho": abs(sv["semi_major"] / rho_ex - 1),
+            "err_time_nu": abs(sv["nu"] / nu_ex - 1),
+            "cpu_per_time": cpu / r["t_final"], "ms_per_step": 1e3 * cpu / r["stats"]["steps"],
+            "newton_per_step": r["stats"]["newton_iterations"] / r["stats"]["steps"],
+            "t_drift": r["t_unit_drift_max"]}
+
+
+def throughput(n_workers, n_runs=12, repeats=2):
+    """Runs per second of a sweep of small runs on a fresh LocalCluster (startup excluded); the
+    best of ``repeats`` sweeps, since other processes share the machine."""
+    return max((_throughput_once(n_workers, n_runs) for _ in range(repeats)),
+               key=lambda rd: rd[0])
+
+
+def _throughput_once(n_workers, n_runs):
+    import distributed
+    tiny = dict(N=12, steps_per_period=8, t_end=1.0, window_periods=2)
+    params = sweep.grid([0.1 + 0.01 * k for k in range(n_runs)], [0.0], tiny)
+    out = Path(tempfile.mkdtemp(prefix="fullmodel_bench_"))
+    try:
+        with sweep.local_cluster(n_workers) as cluster, distributed.Client(cluster) as client:
+            client.run(lambda: __import__("fullmodel.runs"))      # warm imports
+            t0 = time.perf_counter()
+            s = sweep.sweep(params, out, client=client, stream=open(os.devnull, "w"))
+            dt = time.perf_counter() - t0
+        assert s["computed"] == n_runs
+        return n_runs / dt, dt
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
+def main():
+    co = pred.load_coefficients()
+    lines = ["# Full model in time (fullmodel.timestep / runs / sweep)", "",
+             f"Circular whirling at dF = {DF}, G = 0, drag c = 1/2.  Scheme: Radau IIA, 3 stages, "
+             "order 5, fixed step, simplified Newton with the Jacobian taken at the predicted "
+             "mid-step state each step.  CPU times are process times on this (shared) machine.",
+             ""]
+    t0 = time.perf_counter()
+    sp = space_table(co)
+    lines += ["## 1. Convergence in space (exact rotating whirl, no time error)", "",
+              "| N | tip radius | nu | rel. err radius | rel. err nu |", "|---|---|---|---|---|"]
+    lines += [f"| {N} | {rho:.10f} | {nu:.8f} | {er:.1e} | {en:.1e} |" for N, rho, nu, er, en in sp]
+    lines += ["", f"(errors against N = {sp[-1][0]})", ""]
+    rows = [timed_run(co, N, spp) for N, spp in
+            ((12, 12), (12, 16), (12, 24), (16, 12), (16, 16), (16, 24), (16, 32), (20, 24),
+             (20, 32))]
+    lines += ["## 2. Convergence in time and work-precision", "",
+              "Runs of 2 time units (~61 periods) started on the exact whirl of the same N; "
+              "time error = settled (Aitken) value against that whirl; total error adds the "
+              "space error of N (table 1).", "",
+              "| N | steps/period | time err radius | time err nu | total err radius | "
+              "CPU s per unit time | ms/step | Newton it./step |",
+              "|---|---|---|---|---|---|---|---|"]
+    space_err = {N: er for N, _, _, er, _ in sp}
+    for r in rows:
+        tot = r["err_time_rho"] + space_err.get(r["N"], float("nan"))
+        lines.append(f"| {r['N']} | {r['spp']} | {r['err_time_rho']:.1e} | {r['err_time_nu']:.1e} "
+                     f"| {tot:.1e} | {r['cpu_per_time']:.2f} | {r['ms_per_step']:.2f} | "
+                     f"{r['newton_per_step']:.2f} |")
+    n16 = [r for r in rows if r["N"] == 16]
+    orders = [math.log(a["err_time_rho"] / b["err_time_rho"]) / math.log(b["spp"] / a["spp"])
+              for a, b in zip(n16, n16[1:])]
+    lines += ["", "Observed order in time (N = 16, radius): " +
+              ", ".join(f"{o:.2f}" for o in orders), ""]
+    ok = [r for r in rows if r["err_time_rho"] + space_err.get(r["N"], 1) < TOL_4_DIGITS]
+    best = min(ok, key=lambda r: r["cpu_per_time"]) if ok else None
+    lines += ["## 3. Four digits of the whirling radius at dF = 0.1", ""]
+    if best:
+        lines += [f"Cheapest tested setting with total relative error < 5e-5: N = {best['N']}, "
+                  f"{best['spp']} steps per period ({best['cpu_per_time']:.2f} CPU s per unit "
+                  "time; a run to settle from the amplitude equation's state needs t ~ 4-10 at "
+                  "dF = 0.1).", ""]
+    else:
+        lines += ["No tested setting reached 5e-5.", ""]
+    q4 = (f"full model in time: cheapest tested setting with 4 digits of the whirling radius at "
+          f"dF = {DF} (Radau IIA, fixed step; CPU per unit time)")
+    t4 = f"total relative error < {TOL_4_DIGITS:g}"
+    if best:
+        tot = best["err_time_rho"] + space_err[best["N"]]
+        summary = [_row(q4, f"N = {best['N']}, {best['spp']} steps/period: "
+                            f"{best['cpu_per_time']:.2f} CPU s per unit time (error {tot:.1e})",
+                        t4, True)]
+    else:
+        summary = [_row(q4, "no tested setting", t4, False)]
+    lines += ["Inextensibility, max over s and over the run of abs(norm(t) - 1), "
+              "24 steps/period:", "",
+              "| N | " + " | ".join(str(r["N"]) for r in rows if r["spp"] == 24) + " |",
+              "|---|" + "---|" * sum(r["spp"] == 24 for r in rows),
+              "| drift | " + " | ".join(f"{r['t_drift']:.1e}" for r in rows if r["spp"] == 24)
+              + " |", ""]
+    tp = [(k,) + throughput(k) for k in (1, 2)]
+    lines += ["## 4. Sweep throughput (LocalCluster, small runs: N = 12, 8 steps/period, t = 1)",
+              "", "| workers | runs/s | wall s for 12 runs (best of 2) |", "|---|---|---|"]
+    lines += [f"| {k} | {rate:.2f} | {dt:.1f} |" for k, rate, dt in tp]
+    lines += ["", f"speed-up 2 vs 1 workers: {tp[1][1] / tp[0][1]:.2f} (other processes share "
+              "the 2 cores, so this is a lower bound)", "",
+              f"(benchmark wall time {time.perf_counter() - t0:.0f} s)", ""]
+    summary.append(_row("full-model sweep throughput, LocalCluster of 1 / 2 workers (12 small "
+                        "runs: N = 12, 8 steps/period, t = 1; best of 2)",
+                        f"{tp[0][1]:.2f} / {tp[1][1]:.2f} runs/s "
+                        f"({tp[1][1] / tp[0][1]:.2f}x)"))
+    out = HERE / "results" / "fullmodel_time.md"
+    atomic_write_text(out, "\n".join(lines))
+    atomic_write_text(out.with_suffix(".json"),
+                      json.dumps({"name": "fullmodel_time", "source": "bench/fullmodel_time.py",
+                                  "rows": summary}, indent=1) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

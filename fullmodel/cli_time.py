@@ -1,0 +1,161 @@
+"""Subcommands ``run`` and ``sweep`` of ``python -m fullmodel`` (the full model in time).
+
+    python -m fullmodel run --dF 0.1 --G 1 --json
+    python -m fullmodel sweep --dF 0.05:1:10 --G 0:3:13 [--scheduler ADDRESS] [--out DIR]
+
+Registered through ``fullmodel.cli.subcommand`` when this module is imported (``cli.build_parser``
+imports it).  Bad input: one line ``fullmodel: error: ...``, exit 2, nothing computed or written
+(argparse types validate before any handler runs).  Ctrl-C: one line, exit 130.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .cli import Report, UsageError, subcommand, finite_float, nonnegative_float, resolution
+
+INTERRUPTED = 130
+
+
+def _positive_float(text):
+    v = finite_float(text)
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0: {text!r}")
+    return v
+
+
+def _steps(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if not 8 <= n <= 400:
+        raise argparse.ArgumentTypeError(f"steps per period must lie in [8, 400]: {text!r}")
+    return n
+
+
+def _range(text):
+    from .sweep import parse_range
+    try:
+        vals = parse_range(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return vals
+
+
+def _nonnegative_range(text):
+    vals = _range(text)
+    if any(v < 0 for v in vals):
+        raise argparse.ArgumentTypeError(f"values must be >= 0: {text!r}")
+    return vals
+
+
+def _numerics_options(parser, t_end_default):
+    parser.add_argument("--N", type=resolution, default=16,
+                        help="Chebyshev degree in s (N + 1 nodes; default 16: ~5 digits of the "
+                        "whirling radius at dF = 0.1)")
+    parser.add_argument("--steps-per-period", type=_steps, default=24,
+                        help="Radau IIA steps per period 2 pi/omega (default 24)")
+    parser.add_argument("--t-end", type=_positive_float, default=t_end_default,
+                        help=f"longest integration time (default {t_end_default}); a run stops "
+                        "earlier once it has settled")
+    parser.add_argument("--settle-tol", type=_positive_float, default=1e-4,
+                        help="settling tolerance: relative drift per window of the amplitude and "
+                        "shape invariants (default 1e-4)")
+    parser.add_argument("--window", type=int, default=8, choices=range(2, 65), metavar="PERIODS",
+                        help="demodulation window in periods (2..64, default 8)")
+    parser.add_argument("--planar", action="store_true",
+                        help="the xz problem only (y components frozen at zero)")
+    parser.add_argument("--start", choices=("prediction", "generic"), default="prediction",
+                        help="start from the amplitude equation's state (default) or from a small "
+                        "generic perturbation of the steady state")
+    parser.add_argument("--sense", type=int, choices=(1, -1), default=1,
+                        help="sense of the starting whirl: 1 clockwise (seen from +z), -1 counter")
+
+
+def _config(args) -> dict:
+    return dict(N=args.N, steps_per_period=args.steps_per_period, t_end=args.t_end,
+                settle_tol=args.settle_tol, window_periods=args.window, planar=args.planar,
+                start=args.start, sense=args.sense)
+
+
+@subcommand("run", "integrate the full model in time at (dF, G) and read off its state "
+            "(beside the amplitude equation's prediction)")
+def _run(parser):
+    parser.add_argument("--dF", type=finite_float, required=True,
+                        help="follower force above the shear-free threshold: F = Fc + dF")
+    parser.add_argument("--G", type=nonnegative_float, required=True, help="shear rate G >= 0")
+    _numerics_options(parser, t_end_default=60.0)
+    parser.add_argument("--verify", action="store_true",
+                        help="repeat the run at N + 4 and 1.5x the steps per period and report "
+                        "the digits on which the two agree (twice the cost)")
+
+    def handler(args):
+        from . import runs
+        cfg = runs.RunConfig(**_config(args))
+        try:
+            result = runs.run(args.dF, args.G, cfg)
+            check = None
+            if args.verify:
+                fine = runs.RunConfig(**dict(_config(args), N=args.N + 4,
+                                             steps_per_period=int(args.steps_per_period * 1.5)))
+                check = runs.run(args.dF, args.G, fine)
+        except KeyboardInterrupt:
+            print("fullmodel: interrupted", file=sys.stderr)
+            raise SystemExit(INTERRUPTED)
+        data = runs.describe(result, check)
+        return Report(data=data, text=runs.describe_text(data))
+    return handler
+
+
+@subcommand("sweep", "runs over a grid in (dF, G) on dask.distributed, each written as it "
+            "finishes (resumable; --out DIR is the results folder)")
+def _sweep(parser):
+    parser.add_argument("--dF", type=_range, required=True,
+                        help="START:STOP:COUNT (inclusive, equally spaced) or a,b,c")
+    parser.add_argument("--G", type=_nonnegative_range, required=True,
+                        help="START:STOP:COUNT or a,b,c (values >= 0)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="address of a running dask scheduler (default: a LocalCluster here)")
+    parser.add_argument("--workers", type=int, default=2, choices=range(1, 65), metavar="K",
+                        help="worker processes of the LocalCluster (default 2, one thread each)")
+    parser.add_argument("--map-data", default=None, metavar="FILE",
+                        help="also write the validity map data of this sweep's runs to FILE "
+                             "(what `fullmodel figures --map-data` draws)")
+    _numerics_options(parser, t_end_default=30.0)
+
+    def handler(args):
+        from . import sweep as sw
+        out = args.out if args.out is not None else sw.DEFAULT_OUT
+        params = sw.grid(args.dF, args.G, _config(args))
+        try:
+            summary = sw.sweep(params, out, scheduler=args.scheduler, n_workers=args.workers)
+        except KeyboardInterrupt:
+            print("fullmodel: interrupted (finished runs are kept; rerun to complete)",
+                  file=sys.stderr)
+            raise SystemExit(INTERRUPTED)
+        except OSError as exc:
+            raise UsageError(f"cannot use results folder or scheduler: {exc}") from None
+        records = sw.load_records(out, summary["code_hash"])
+        keys = {(p["dF"], p["G"]) for p in params}
+        table = [{"dF": r["params"]["dF"], "G": r["params"]["G"],
+                  "state": r["result"]["verdict"]["state"],
+                  "predicted": r["result"]["prediction"]["state"]}
+                 for r in records if (r["params"]["dF"], r["params"]["G"]) in keys]
+        data = dict(summary, runs=sorted(table, key=lambda r: (r["dF"], r["G"])))
+        text = "\n".join([f"{r['dF']:8.4g} {r['G']:8.4g}  {r['state']:22s} "
+                          f"(amplitude equation: {r['predicted']})" for r in data["runs"]]
+                         + [f"records in {summary['out_dir']}"])
+        files = {}
+        if args.out is not None:
+            files = {"sweep_summary.json": (json.dumps(data, indent=1) + "\n").encode()}
+        if args.map_data is not None:
+            from . import validity
+            mine = [r for r in records if (r["params"]["dF"], r["params"]["G"]) in keys]
+            sw.write_atomic(Path(args.map_data),
+                            json.dumps(validity.map_data(mine), indent=1, sort_keys=True) + "\n")
+            text += f"\nmap data in {args.map_data}"
+        return Report(data=data, text=text, files=files)
+    return handler

@@ -1,0 +1,83 @@
+"""Figures of the full-model stage (matplotlib, Agg backend, reproducible PDF without a date).
+
+:func:`thresholds_figure` draws the exact Hopf thresholds F_par(G), F_perp(G) of the full model
+(``thresholds.hopf_curve``) against the weak-shear parabolas of eq. (thresholds) built from the
+full model's own coefficients, and the relative error of the parabolas.
+"""
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from .cli import write_atomic
+
+__all__ = ["thresholds_data", "thresholds_figure", "threshold_figure_files", "FIGURE_NAME"]
+
+FIGURE_NAME = "fig_fullmodel_thresholds"
+
+
+def thresholds_data(c=0.5, N=32, G_max=40.0, n=80):
+    """Exact Hopf curves and their parabolas on G in (0, G_max]: a dict of arrays per block."""
+    from .stability import shear_rate2, threshold_G0
+    from .thresholds import hopf_curve, parabola_error
+
+    Fc, omega, gamma = threshold_G0(N, c)
+    G = np.linspace(G_max / n, G_max, n)
+    out = {"Fc": Fc, "gamma": complex(gamma), "c": c, "N": N}
+    for block in ("in", "out"):
+        xi = -shear_rate2(N, Fc, c, block)[2]
+        curve = hopf_curve(block, G, c=c, N=N, max_step=G_max / n)
+        Gs = np.array(curve["G"])
+        F = np.array(curve["F"])
+        out[block] = {"G": Gs, "dF": F - Fc, "xi": complex(xi),
+                      "parabola": xi.real / gamma.real * Gs**2,
+                      "error": parabola_error(Gs, F, Fc, xi.real, gamma.real),
+                      "stopped": curve["stopped"]}
+    return out
+
+
+def threshold_figure_files(c=0.5, N=32, G_max=40.0, n=80, data=None):
+    """{file name: bytes} of the PNG and PDF of the thresholds figure (nothing written)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = data or thresholds_data(c, N, G_max, n)
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(9.0, 3.8))
+    styles = {"in": ("C0", r"$\mathcal{F}_\parallel$ (in-plane)"),
+              "out": ("C3", r"$\mathcal{F}_\perp$ (out-of-plane)")}
+    for block, (col, label) in styles.items():
+        b = d[block]
+        ax1.plot(b["G"], b["dF"], color=col, lw=1.8, label=label + ", full model")
+        ax1.plot(b["G"], b["parabola"], color=col, lw=1.0, ls="--",
+                 label=label + r", $(\xi_r/\gamma_r)\mathcal{G}^2$")
+        ax2.loglog(b["G"], b["error"], color=col, lw=1.5, label=label)
+    for level in (0.01, 0.1):
+        ax2.axhline(level, color="0.6", lw=0.8, ls=":")
+        ax2.text(d["in"]["G"][0], level * 1.12, f"{level:.0%}", color="0.4", fontsize=8)
+    ax1.set_xlabel(r"shear rate $\mathcal{G}$")
+    ax1.set_ylabel(r"threshold shift $\mathcal{F} - \mathcal{F}_c$")
+    ax1.set_title("(a) Hopf thresholds", fontsize=10, loc="left")
+    ax2.set_xlabel(r"shear rate $\mathcal{G}$")
+    ax2.set_ylabel("relative error of the parabola")
+    ax2.set_title("(b) weak-shear parabola vs exact", fontsize=10, loc="left")
+    # legends below the axes: never over the data
+    ax1.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncol=2, frameon=False)
+    ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=7, ncol=2, frameon=False)
+    fig.suptitle(f"Full model, drag c = {d['c']:g}, Chebyshev N = {d['N']}", fontsize=9)
+    fig.tight_layout()
+    files = {}
+    for ext, kw in (("png", {"dpi": 150}), ("pdf", {"metadata": {"CreationDate": None}})):
+        buf = io.BytesIO()
+        fig.savefig(buf, format=ext, bbox_inches="tight", **kw)
+        files[f"{FIGURE_NAME}.{ext}"] = buf.getvalue()
+    plt.close(fig)
+    return files
+
+
+def thresholds_figure(out_dir, c=0.5, N=32, G_max=40.0, n=80):
+    """Write fig_fullmodel_thresholds.png / .pdf into ``out_dir`` (atomically); return the paths."""
+    files = threshold_figure_files(c, N, G_max, n)
+    return [write_atomic(Path(out_dir) / name, blob) for name, blob in files.items()]

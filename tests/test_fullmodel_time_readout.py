@@ -1,0 +1,135 @@
+"""Readout of a state from a tip orbit (synthetic signals, no time stepping): ellipse of A,
+demodulation, settling check and classification; and the amplitude equation's closed forms."""
+import math
+
+import numpy as np
+import pytest
+
+from fullmodel import prediction as pred, readout
+
+CO = pred.load_coefficients()
+OMEGA = CO.omega
+
+
+def test_ellipse_of_circular_beating_and_general_A():
+    a = 0.01
+    e = readout.ellipse(a * np.array([1, 1j]))          # clockwise seen from +z
+    assert e["semi_major"] == pytest.approx(2 * a) and e["semi_minor"] == pytest.approx(2 * a)
+    assert e["eccentricity"] == pytest.approx(0, abs=1e-7) and e["sense"] == 1
+    assert readout.ellipse(a * np.array([1, -1j]))["sense"] == -1
+    b = readout.ellipse(a * np.exp(0.3j) * np.array([0, 1]))   # transverse line, length 4|A|
+    assert b["semi_major"] == pytest.approx(2 * a)
+    assert b["semi_minor"] == pytest.approx(0, abs=1e-12)
+    assert abs(b["angle_deg"]) == pytest.approx(90) and b["sense"] == 0
+    # general A: the tip path A e^{i th} + c.c. sampled directly
+    A = np.array([0.3 + 0.1j, -0.2 + 0.5j])
+    th = np.linspace(0, 2 * np.pi, 20001)
+    X = 2 * (A[:, None] * np.exp(1j * th)).real
+    r = np.hypot(*X)
+    g = readout.ellipse(A)
+    assert g["semi_major"] == pytest.approx(r.max(), rel=1e-6)
+    assert g["semi_minor"] == pytest.approx(r.min(), rel=1e-6)
+    k = np.argmax(r)
+    ang = math.degrees(math.atan2(X[1, k], X[0, k]))
+    ang = (ang + 90) % 180 - 90
+    assert g["angle_deg"] == pytest.approx(ang, abs=1e-2)
+    # clockwise seen from +z means the angle of the tip decreases in time
+    phi = np.unwrap(np.arctan2(X[1], X[0]))
+    assert (phi[-1] < phi[0]) == (g["sense"] == 1)
+
+
+def _signal(A, nu, t, steady=(0.003, 0.0), third=1e-4):
+    ph = np.exp(1j * (OMEGA + nu) * t)
+    X = 2 * (np.outer(ph, A)).real + np.asarray(steady)
+    X += third * 2 * (np.outer(ph**3, [1, 0.5j])).real       # a third harmonic must not leak
+    return X
+
+
+def test_demodulation_recovers_amplitude_frequency_and_steady_part():
+    A = 0.02 * np.array([0.8, 0.5j + 0.1])
+    t = np.arange(0, 40) * (2 * np.pi / OMEGA / 24)
+    t = np.arange(0, 16 * 24 + 1) * (2 * np.pi / OMEGA / 24)
+    X = _signal(A, 0.9, t)
+    C, nu, c0, rms = readout.demodulate(t, X, OMEGA, periods=8)
+    assert nu == pytest.approx(0.9, rel=1e-6)
+    assert np.allclose(c0, [0.003, 0.0], atol=1e-10)
+    got = readout.ellipse(C)
+    want = readout.ellipse(A)
+    for k in ("semi_major", "semi_minor", "angle_deg"):
+        assert got[k] == pytest.approx(want[k], rel=1e-7)
+    assert rms < 1e-10
+
+
+def test_classification_states_and_undetermined():
+    t = np.arange(0, 5 * 8 * 24 + 1) * (2 * np.pi / OMEGA / 24)
+    floor = 1e-5
+    cases = {"circular whirling": 0.02 * np.array([1, 1j]),
+             "elliptical whirling": 0.02 * np.array([0.5, 1j]),
+             "transverse beating": 0.02 * np.array([0, 1]),
+             "longitudinal beating": 0.02 * np.array([1, 0])}
+    for state, A in cases.items():
+        hist = readout.amplitude_history(t, _signal(A, 0.7, t, third=0), OMEGA, periods=8)
+        v = readout.classify(hist, amp_floor=floor, tol=1e-6, windows=4)
+        assert v.state == state and v.settled, (state, v)
+    # a growing amplitude is not a state
+    X = _signal(0.02 * np.array([1, 1j]), 0.7, t, third=0) * (1 + 0.5 * t)[:, None]
+    v = readout.classify(readout.amplitude_history(t, X, OMEGA, periods=8), amp_floor=floor,
+                         tol=1e-4, windows=4)
+    assert v.state == "undetermined" and not v.settled
+    # a decayed one is steady deflection
+    X = _signal(0.02 * np.array([1, 1j]), 0.7, t, steady=(0.01, 0), third=0) * \
+        np.exp(-40 * t)[:, None] + [0.01, 0]
+    v = readout.classify(readout.amplitude_history(t, X, OMEGA, periods=8), amp_floor=floor,
+                         tol=1e-4, windows=4)
+    assert v.state == "steady deflection"
+
+
+def test_aitken_extrapolates_an_exponential_approach():
+    x = [1 + 0.3 * 0.5**k for k in range(3)]
+    assert readout.aitken(*x) == pytest.approx(1.0, abs=1e-14)
+
+
+def test_closed_forms_solve_the_steady_amplitude_equation():
+    for dF, G in ((0.1, 0.0), (0.1, 2.0), (0.1, 4.5), (0.05, 1.0)):
+        p = pred.predicted_state(CO, dF, G)
+        res = pred.steady_residual(CO, dF, G, p["A"], p["nu"])
+        assert np.max(np.abs(res)) < 1e-10 * max(np.abs(p["A"]).max(), 1e-300) * abs(CO.beta)
+    # thresholds of Section 4, per G^2
+    assert pred.threshold_W(CO, 1.0) == pytest.approx(0.006944, abs=1e-6)
+    assert pred.threshold_par(CO, 1.0) == pytest.approx(0.006715, abs=1e-6)
+    assert pred.threshold_perp(CO, 1.0) == pytest.approx(0.002477, abs=1e-6)
+    # circular whirling: |A|^2 = gamma_r dF / (-beta_r), radius sqrt(2)|A|
+    mod, nu = pred.circular_whirling(CO, 0.1)
+    assert mod**2 == pytest.approx(CO.gamma.real * 0.1 / -CO.beta.real)
+    # linear steady deflection l(1; F): the value at F = 10 of the linear theory
+    assert pred.steady_tip_deflection(10.0, 1.0) == pytest.approx(0.0472510518, rel=1e-8)
+
+
+def test_predictions_agree_with_the_pipelines_dynamics_cli():
+    """fullmodel.prediction (own solve of eq. (amplitude steady)) against ``dynamics states``."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    proc = subprocess.run([sys.executable, "-m", "dynamics", "states", "--dF", "0.02", "--G", "1",
+                           "--json"], cwd=root, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr        # the pipeline's CLI is part of the check
+    states = {s["name"]: s for s in json.loads(proc.stdout)["states"]}
+    theirs = states["clockwise elliptical whirling"]
+    a, b = theirs["ellipse"]["semi_axes"]
+    their_angle = theirs["ellipse"]["major_axis_angle_deg"]
+    their_B = states["transverse beating"]["A"][1][0]
+    their_nu_perp = states["transverse beating"]["nu"]
+    ours = pred.predicted_state(CO, 0.02, 1.0, sense=1)
+    assert ours["state"] == "elliptical whirling"
+    assert ours["nu"] == pytest.approx(theirs["nu"], rel=1e-8)
+    e = readout.ellipse(ours["A"])
+    assert e["semi_major"] == pytest.approx(a, rel=1e-8)
+    assert e["semi_minor"] == pytest.approx(b, rel=1e-8)
+    # their angle is in [0, 180), ours in (-90, 90]: the same axis
+    d = (e["angle_deg"] - their_angle) % 180
+    assert min(d, 180 - d) == pytest.approx(0, abs=1e-6)
+    B, nu = pred.beating(CO, 0.02, 1.0, "perp")
+    assert B == pytest.approx(abs(their_B), rel=1e-9)
+    assert nu == pytest.approx(their_nu_perp, rel=1e-9)
