@@ -39,8 +39,10 @@ derive: $(STAMP)
 	  echo "make derive: reproduced the committed generated/ files byte for byte"; \
 	else echo "make derive: generated/ differs from the commit:"; git diff --stat -- generated; fi
 
+# both cores: the fresh-clone test (tests/test_readme_requests.py, about a minute of
+# subprocesses) runs beside the rest
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n 2
 
 bench: $(BSTAMP)
 	$(PY) -m bench

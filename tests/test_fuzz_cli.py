@@ -71,8 +71,9 @@ def check(name, main, argv, allowed=(0, 2)):
         (scratch / "a_file").write_text("not a folder\n")
         argv = [a.replace("{SCRATCH}", str(scratch)) for a in argv]
         before = snapshot(scratch)
-        gen_full = snapshot(GENERATED)
-        gen = {k: v for k, v in gen_full.items() if Path(k).parts[0] not in CACHES}
+        # the tracked outputs (caches excluded: other tests, possibly in a parallel worker, fill
+        # them; what a refused run must not touch is the scratch folder and the tracked files)
+        gen = snapshot(GENERATED, CACHES)
         cwd = os.getcwd()
         os.chdir(scratch)
         try:
@@ -84,8 +85,8 @@ def check(name, main, argv, allowed=(0, 2)):
         assert rc in allowed, what
         if rc == 2:
             assert snapshot(scratch) == before, f"wrote into the scratch folder: {what}"
-            after = snapshot(GENERATED)
-            changed = sorted(k for k in set(after) | set(gen_full) if after.get(k) != gen_full.get(k))
+            after = snapshot(GENERATED, CACHES)
+            changed = sorted(k for k in set(after) | set(gen) if after.get(k) != gen.get(k))
             assert not changed, f"wrote into generated/ ({changed[:5]}): {what}"
             assert len(err.strip().splitlines()) == 1, f"not one line: {what}"
         assert snapshot(GENERATED, CACHES) == gen, f"changed generated/: {what}"
