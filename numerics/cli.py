@@ -183,12 +183,7 @@ def _request(args):
     if args.main_job:
         out = artifacts.GENERATED
     elif args.out:
-        try:
-            out = artifacts.check_side_output(args.out)
-        except ValueError as exc:
-            raise UsageError(str(exc)) from None
-        if out.exists() and not out.is_dir():
-            raise UsageError(f"--out {out} exists and is not a folder")
+        out = _side_out(args.out)
     else:
         out = None
     return {"digits": digits, "drag": drag, "doc": doc, "source": source, "sha": sha,
@@ -328,18 +323,24 @@ def _shortfall(short, digits, what):
     return (f"{what} fewer than the {digits} digits asked for ({listed}); nothing written")
 
 
+def _side_out(text):
+    """The folder of a side request's --out: not the tracked generated/, not a file."""
+    try:
+        out = artifacts.check_side_output(text)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a folder")
+    return out
+
+
 def _check_only(args):
     """The checks of a request that need no integrands (they may not be derived yet)."""
     digits, _, _ = _options(args)
     if args.out is not None and not args.out.strip():
         raise UsageError("--out needs a folder name")
     if args.out:
-        try:
-            out = artifacts.check_side_output(args.out)
-        except ValueError as exc:
-            raise UsageError(str(exc)) from None
-        if out.exists() and not out.is_dir():
-            raise UsageError(f"--out {out} exists and is not a folder")
+        _side_out(args.out)
     if args.prove:
         _prove_bounds(digits)
     return 0

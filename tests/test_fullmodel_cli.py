@@ -8,17 +8,7 @@ from fullmodel import cli, stability, thresholds
 from fullmodel.figures import FIGURE_NAME, threshold_figure_files, thresholds_figure
 
 
-@pytest.fixture(scope="module", autouse=True)
-def _single_threaded_blas():
-    """Run single-threaded BLAS: the matrices are a few hundred rows, and on two busy cores
-    OpenBLAS threads make these tests ~5x slower (optional: threadpoolctl)."""
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:
-        yield
-        return
-    with threadpool_limits(1):
-        yield
+# single-threaded BLAS for the whole suite: see conftest.py
 
 
 def _run(capsys, *argv):
