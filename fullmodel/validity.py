@@ -159,9 +159,12 @@ def validity_figure_files(records, name: str = "fig_fullmodel_validity", co=None
                 try:
                     ax.tricontour(_triangulation(x, y), np.log10(z), levels=[-1.0],
                                   colors="tab:red", linestyles="solid", linewidths=1.5)
+                    title += " (red line: 10%)"
                 except (ValueError, RuntimeError):
                     pass        # degenerate triangulation (collinear points)
-        ax.set_title(title + " (red line: 10%)")
+            elif z.max() <= 0.1:
+                title += f" (below 10% everywhere: at most {z.max():.2g})"
+        ax.set_title(title)
     ax = axes[2]
     for r in rows:
         mk = MARKERS.get(r["state"], "?")
