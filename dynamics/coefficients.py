@@ -264,15 +264,10 @@ def evidence(coeffs: Coefficients, names=COMPLEX_NAMES) -> dict:
 # a coefficient set for another drag law
 # ---------------------------------------------------------------------------------------------
 def parse_drag(text) -> Fraction:
-    """The drag anisotropy c of (I - c t t) as an exact fraction ("0.3" -> 3/10); ValueError if
-    it is not a finite number in [0, 1) (the drag tensor must stay positive definite)."""
-    try:
-        c = Fraction(str(text).strip())
-    except (ValueError, ZeroDivisionError):
-        raise ValueError(f"--drag must be a number such as 0.3 or 3/10, got {text!r}") from None
-    if not 0 <= c < 1:
-        raise ValueError(f"--drag must lie in [0, 1) (I - c t t positive definite), got {text!r}")
-    return c
+    """The drag anisotropy c of (I - c t t) as an exact fraction ("0.3" -> 3/10), as the numerics
+    stage reads it (its public :func:`numerics.coefficients.parse_drag`); ValueError otherwise."""
+    from numerics.coefficients import parse_drag as numerics_parse_drag
+    return numerics_parse_drag(text)
 
 
 def drag_key(c: Fraction) -> str:

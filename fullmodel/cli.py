@@ -198,22 +198,11 @@ def resolution(text):
 # output
 # ---------------------------------------------------------------------------------------------
 def write_atomic(path, data: bytes):
-    """Write bytes to ``path`` via a temporary file in the same directory and os.replace."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)    # mkstemp makes 0600; give the file ordinary permissions
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return path
+    """Write bytes to ``path`` atomically (the project's one writer, artifacts: a file I/O
+    module, not a formula of the pipeline); returns the Path."""
+    import artifacts
+    artifacts.atomic_write_bytes(path, data)
+    return Path(path)
 
 
 def _inside(path, folder):
@@ -222,7 +211,6 @@ def _inside(path, folder):
 
 def _writable_folder(folder, text):
     # a real probe, not os.access: root passes every access test, yet e.g. procfs refuses files
-    import tempfile
     try:
         with tempfile.TemporaryFile(dir=folder):
             pass

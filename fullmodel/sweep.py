@@ -23,7 +23,6 @@ import math
 import os
 import socket
 import sys
-import tempfile
 import time
 import uuid
 from pathlib import Path
@@ -68,17 +67,9 @@ def failed_name(params: dict, code: str) -> str:
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write text to path via a temporary file in the same folder and os.replace (atomic)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name + ".", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """Write text to path atomically (temporary file in the same folder, then os.replace)."""
+    import artifacts
+    artifacts.atomic_write_text(path, text)
 
 
 def journal(out_dir: Path, line: str) -> None:

@@ -136,6 +136,9 @@ def test_coefficients_independent_checks(capsys):
 @pytest.fixture
 def _no_computation(monkeypatch):
     """Make any computation fail loudly: a refused input must never reach it."""
+    # commands first: imported after the patches, it would bind the patched function, and
+    # monkeypatch would then "restore" it to the patched one (a leak into later tests)
+    import fullmodel.commands as commands
     from fullmodel import coefficients, figures, stability as stab, steady, thresholds as thr
 
     def boom(*a, **k):
@@ -143,7 +146,6 @@ def _no_computation(monkeypatch):
     for mod, name in ((steady, "steady_state"), (thr, "hopf_curve"), (stab, "threshold_G0"),
                       (coefficients, "coefficients"), (figures, "threshold_figure_files")):
         monkeypatch.setattr(mod, name, boom)
-    import fullmodel.commands as commands
     monkeypatch.setattr(commands, "coefficients", boom)
 
 
