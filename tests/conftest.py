@@ -1,3 +1,4 @@
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -30,3 +31,13 @@ def derived(tmp_path_factory):
         assert r.returncode == 0, r.stderr
         runs[name] = r
     return out, runs
+
+
+@pytest.fixture()
+def coef_file(tmp_path):
+    """A coefficients.json holding the paper's printed values (eq. coefficients), for the
+    dynamics command line's --coefficients option: the reference, never a fallback."""
+    from fixtures.paper_values import coefficients_document
+    p = tmp_path / "coefficients.json"
+    p.write_text(json.dumps(coefficients_document()))
+    return str(p)

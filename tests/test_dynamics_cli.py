@@ -15,13 +15,6 @@ from fixtures.paper_values import coefficients_document  # noqa: E402
 PAPER = coefficients_document()
 
 
-@pytest.fixture()
-def coef_file(tmp_path):
-    p = tmp_path / "coefficients.json"
-    p.write_text(json.dumps(PAPER))
-    return str(p)
-
-
 def test_thresholds_json(coef_file, capsys):
     assert cli.main(["--coefficients", coef_file, "thresholds", "--G", "1", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)

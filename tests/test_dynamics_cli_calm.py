@@ -23,13 +23,6 @@ PAPER = coefficients_document()
 LEAKS = ("Traceback", "Error:", "Warning", "NoConvergence", "LinAlg", "Exception")
 
 
-@pytest.fixture()
-def coef_file(tmp_path):
-    p = tmp_path / "coefficients.json"
-    p.write_text(json.dumps(PAPER))
-    return str(p)
-
-
 def _main(argv, capsys):
     rc = cli.main(argv)
     out, err = capsys.readouterr()
