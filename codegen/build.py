@@ -1,10 +1,15 @@
-"""Compile a generated kernel with the integrator template into a shared library, cached by hash.
+"""Compile a kernel with the integrator template, and the single-call extension, cached by hash.
 
 The translation unit is codegen/dop853.c with the generated kernel spliced in at its KERNEL
 marker. The library lives at generated/lib/<sha256>.so, the hash taken over the full C text, the
 exact compiler command line used (compiler path and every flag), the compiler's identity (its
 resolved path and the first line of ``--version``) and the CPU model (the flags include
 -march=native), so a library is rebuilt exactly when any of these changes and never otherwise.
+
+The single-call extension (codegen/single_call.c, :func:`build_extension`) is a thin CPython
+wrapper that calls a kernel library's sf_integrate directly; it lives beside the libraries at
+generated/lib/<sha256>-single_call.so, keyed the same way plus the Python and numpy it is
+built for. It does no arithmetic of its own, so the contract below is the library's alone.
 
 The arithmetic contract (docs/ARCHITECTURE.md, "Kernel API"): both flag sets below, CFLAGS (the
 default) and PORTABLE_CFLAGS, compile every floating-point operation as the C source writes it,
@@ -254,4 +259,85 @@ def build(kernel_c: str, lib_dir=None, cflags=None, timeout=None) -> Path:
         # keep the exact source next to the library: what was compiled is inspectable
         os.replace(src, target.with_suffix(".c"))
         os.replace(out, target)  # atomic: concurrent builders race harmlessly
+    return target
+
+
+# -- the single-call extension ----------------------------------------------------------------
+
+EXTENSION_SOURCE = Path(__file__).resolve().parent / "single_call.c"
+#: module name of the extension (its init function is PyInit__sf_single_call)
+EXTENSION_MODULE = "_sf_single_call"
+#: the extension does no floating-point arithmetic of its own (it converts and copies): plain
+#: -O2 with the compiler's default instruction set
+EXTENSION_CFLAGS = ("-O2", "-std=c11", "-fPIC", "-shared", "-Wall",
+                    "-Werror=implicit-function-declaration")
+
+
+class ExtensionUnavailable(RuntimeError):
+    """The single-call extension cannot be built here (no Python.h or numpy headers, no compiler,
+    or the compiler failed); the one-line message says which."""
+
+
+def extension_includes() -> list:
+    """Include folders of the extension: this Python's headers and numpy's (raises
+    ExtensionUnavailable if Python.h or numpy/arrayobject.h is missing)."""
+    import sysconfig
+    import numpy
+    dirs = []
+    for key in ("include", "platinclude"):
+        d = sysconfig.get_paths().get(key)
+        if d and d not in dirs:
+            dirs.append(d)
+    if not any((Path(d) / "Python.h").is_file() for d in dirs):
+        raise ExtensionUnavailable(f"no Python.h in {', '.join(dirs) or '(no include folder)'} "
+                                   "(install this Python's development headers)")
+    npdir = numpy.get_include()
+    if not (Path(npdir) / "numpy" / "arrayobject.h").is_file():
+        raise ExtensionUnavailable(f"no numpy/arrayobject.h in {npdir}")
+    return dirs + [npdir]
+
+
+def extension_key(source: str, argv) -> str:
+    """Cache key of the extension: sha256 over its C text, the compiler command line (include
+    folders and flags), the compiler's identity, and the Python and numpy it is built for (their
+    headers and ABI)."""
+    import sys
+    import sysconfig
+    import numpy
+    _, real, banner = compiler_identity(argv[:1])
+    parts = [source, "\x1f".join(argv), real, banner, platform.machine(), sys.version,
+             str(sysconfig.get_config_var("SOABI")), numpy.__version__]
+    return artifacts.sha256_bytes("\0".join(parts).encode())
+
+
+def build_extension(lib_dir=None, timeout=None) -> Path:
+    """Path of the compiled single-call extension (codegen/single_call.c), cached by
+    :func:`extension_key` in ``lib_dir`` (default generated/lib) beside the kernel libraries; one
+    extension serves every kernel. Raises ExtensionUnavailable (one-line message) if it cannot be
+    built."""
+    try:
+        cmd = compiler()
+        flags = [f"-I{d}" for d in extension_includes()] + list(EXTENSION_CFLAGS)
+        source = EXTENSION_SOURCE.read_text()
+        key = extension_key(source, compile_command(cmd, flags))
+    except (CompilerNotFoundError, BuildError, OSError) as exc:
+        raise ExtensionUnavailable(str(exc).splitlines()[0]) from None
+    lib_dir = Path(lib_dir) if lib_dir is not None else LIB_DIR
+    target = lib_dir / f"{key}-single_call.so"
+    if target.exists():
+        return target
+    lib_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(dir=lib_dir, prefix=".build-") as tmp:
+        src = Path(tmp) / "single_call.c"
+        src.write_text(source)
+        out = Path(tmp) / "single_call.so"
+        try:
+            _run_compiler(compile_command(cmd, flags, src, out),
+                          COMPILE_TIMEOUT if timeout is None else float(timeout), tmp)
+        except BuildError as exc:
+            raise ExtensionUnavailable(str(exc)) from None
+        if not out.exists():
+            raise ExtensionUnavailable(f"{cmd[0]} exited 0 but wrote no extension")
+        os.replace(src, target.with_suffix(".c"))
+        os.replace(out, target)
     return target

@@ -9,7 +9,9 @@ and the DOP853 template; ``Kernel.for_problem(problem, restriction)`` asks a reg
 * ``linearisation(Abar, nu, p)``: eq. (linearised about quasisteady) as a real matrix,
   ``steady_residual(Abar, nu, p)``: eq. (amplitude steady);
 * ``integrate(y0, t_end, p, rtol, atol, t_eval=None)``: one trajectory (adaptive DOP853, dense
-  output at ``t_eval``, events: limit cycle, blow-up, decay);
+  output at ``t_eval``, events: limit cycle, blow-up, decay), called through the single-call
+  extension (codegen/single_call.c, under a microsecond a call) where it can be built, else
+  through ctypes: the same library function either way, the same bits;
 * ``integrate_batch(Y0, P, t_end, rtol, atol, threads=0)``: many trajectories in one call, on
   POSIX threads.
 
@@ -22,8 +24,12 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import importlib.machinery
+import importlib.util
+import inspect
 import sys
 import threading
+import types
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -70,7 +76,9 @@ class IntegrationError(RuntimeError):
         self.result = result
 
 
-@dataclass
+# slots: the single-call extension (codegen/single_call.c) fills the fields in place, as
+# __init__ would, at a fraction of the cost of running it
+@dataclass(slots=True)
 class Trajectory:
     """One integrated trajectory. ``t``, ``y``: the t_eval points (or every accepted step)."""
     t: np.ndarray
@@ -189,6 +197,28 @@ def _shown(path: Path) -> str:
         return str(path)
 
 
+_EXTENSIONS: dict = {}
+
+
+def single_call_extension(lib_dir=None):
+    """The single-call extension module (codegen/single_call.c), built on first use
+    (:func:`codegen.build.build_extension`) and loaded once per process and file; raises
+    ``codegen.build.ExtensionUnavailable`` if it cannot be built or loaded."""
+    path = _build.build_extension(lib_dir)
+    mod = _EXTENSIONS.get(path)
+    if mod is None:
+        try:
+            loader = importlib.machinery.ExtensionFileLoader(_build.EXTENSION_MODULE, str(path))
+            spec = importlib.util.spec_from_file_location(_build.EXTENSION_MODULE, path,
+                                                          loader=loader)
+            mod = importlib.util.module_from_spec(spec)
+            loader.exec_module(mod)
+        except ImportError as exc:
+            raise _build.ExtensionUnavailable(f"{path.name}: cannot be loaded: {exc}") from None
+        _EXTENSIONS[path] = mod
+    return mod
+
+
 def _f64(a, name):
     a = np.ascontiguousarray(a, dtype=np.float64)
     return a
@@ -209,10 +239,20 @@ class Kernel:
     with different flags live side by side. Within one library the single-run and batch paths
     do bit-identical arithmetic for either flag set (contraction off, see codegen/build.py);
     libraries built with different flags agree to the integrator's error control, not bitwise.
+
+    ``single_call``: how ``integrate`` reaches the library. "extension" (a CPython extension,
+    codegen/single_call.c, that calls the library's sf_integrate directly: under a microsecond
+    of overhead a call), "ctypes" (through ctypes, about 7 us a call), or "auto" (the default:
+    the extension, or ctypes with a one-line note on stderr if the extension cannot be built,
+    e.g. without Python's headers). Both call the same library function, so their results are
+    identical bit for bit; ``single_call_path`` says which one runs.
     """
 
     def __init__(self, name: str = "full", equation=None, lib_dir=None, *, cflags=None,
-                 problem=None):
+                 problem=None, single_call="auto"):
+        if single_call not in ("auto", "extension", "ctypes"):
+            raise ValueError(f"single_call must be 'auto', 'extension' or 'ctypes', got "
+                             f"{single_call!r}")
         owner, restriction = _src.owner(name)
         if problem is not None and _problems.get(problem).name != owner.name:
             raise ValueError(f"kernel {name!r} belongs to problem {owner.name!r}, not "
@@ -253,6 +293,39 @@ class Kernel:
         lib.sf_integrate_batch.restype = I
         lib.sf_bench_rhs.argtypes = [vp, vp, L, vp]
         lib.sf_bench_rhs.restype = D
+        self.single_call_path = "ctypes"
+        if single_call != "ctypes":
+            self._bind_extension(lib_dir, required=single_call == "extension")
+
+    def _bind_extension(self, lib_dir, required):
+        """Bind the single-call extension to this library (the instance's ``integrate``); without
+        it, ctypes."""
+        try:
+            ext = single_call_extension(lib_dir)
+        except _build.ExtensionUnavailable as exc:
+            if required:
+                raise
+            if str(exc) not in _NOTED:
+                _NOTED.add(str(exc))
+                print(f"codegen: note: single-call extension unavailable ({exc}); "
+                      "Kernel.integrate runs through ctypes (same results, ~7 us more a call)",
+                      file=sys.stderr)
+            return
+        if ext.NOPT != _NOPT:
+            raise RuntimeError(f"single-call extension has {ext.NOPT} options, kernel {_NOPT}")
+        addr = ctypes.cast(self._lib.sf_integrate, ctypes.c_void_p).value
+        take = ctypes.cast(self._lib.sf_record_take, ctypes.c_void_p).value
+        sig = inspect.signature(Kernel.integrate).parameters
+        names = tuple(sig)[1:]
+        defaults = tuple(None if sig[n].default is inspect.Parameter.empty else sig[n].default
+                         for n in names)
+        binding = ext.bind(addr, take, self.dim, self.npar, Trajectory, self._lib,
+                           types.MethodType(Kernel.integrate, self), Kernel._failed, names,
+                           defaults)
+        # the instance's integrate is the extension's: a Python method in front of it would
+        # cost a third of the budget; Kernel.integrate stays the ctypes path it falls back to
+        self.integrate = binding.integrate
+        self.single_call_path = "extension"
 
     @classmethod
     def for_problem(cls, problem, restriction: str = "", **options) -> "Kernel":
@@ -393,6 +466,10 @@ class Kernel:
         (|A| < ``decay``); t_eval points after an event are NaN. Error statuses (non-finite state,
         step budget, step underflow) raise IntegrationError unless ``raise_on_error`` is False.
         """
+        # This is the ctypes path. With the single-call extension bound (``single_call_path``
+        # "extension") the instance's ``integrate`` is the extension's, with this signature and
+        # these results; it runs the common case itself and hands every other call (t_eval,
+        # unusual types, bad input) to this method.
         self._check_tolerances(rtol, atol)
         y0 = np.asarray(y0, dtype=np.float64)
         p = np.asarray(p, dtype=np.float64)
@@ -440,15 +517,21 @@ class Kernel:
                          y_final=out[:dim], nfev=int(out[dim + 1]), nstep=int(out[dim + 2]),
                          naccept=int(out[dim + 3]), nreject=int(out[dim + 4]))
         if st < 0:
-            if st == -4:
-                raise ValueError("bad input: parameters must be finite (and rtol > 0, atol >= 0, "
-                                 "t_end >= t0)")
-            if st == -1 and res.nfev == 0:
-                raise FloatingPointError(f"non-finite initial state y0 = {y0}")
-            if raise_on_error:
-                raise IntegrationError(f"integration failed: {res.message}; last state "
-                                       f"{res.y_final}", res)
+            self._failed(res, y0, raise_on_error)
         return res
+
+    @staticmethod
+    def _failed(res, y0, raise_on_error):
+        """Raise for the error status of ``res`` (a bad input always; a failed run unless
+        ``raise_on_error`` is False)."""
+        if res.status == -4:
+            raise ValueError("bad input: parameters must be finite (and rtol > 0, atol >= 0, "
+                             "t_end >= t0)")
+        if res.status == -1 and res.nfev == 0:
+            raise FloatingPointError(f"non-finite initial state y0 = {np.asarray(y0, float)}")
+        if raise_on_error:
+            raise IntegrationError(f"integration failed: {res.message}; last state "
+                                   f"{res.y_final}", res)
 
     def integrate_batch(self, Y0, P, t_end, rtol=1e-9, atol=1e-12, threads=0, *, t0=0.0,
                         first_step=None, max_step=None, max_steps=None, limit_cycle_tol=None,
