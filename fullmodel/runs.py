@@ -41,7 +41,7 @@ import scipy.linalg as sla
 
 from . import model
 from . import readout
-from .timestep import Radau5, integrate
+from .timestep import integrate
 from .setup import DRAG_C  # noqa: F401  (the drag default, read from the problem)
 
 #: where the comparison with the amplitude equation is made (a run of this package has none)
@@ -285,6 +285,8 @@ class RunConfig:
     window_periods: int = 8          # demodulation window (periods)
     settle_tol: float = 1e-4         # settling tolerance (relative drift per window, see readout)
     newton_tol: float = 1e-8
+    stepper: str = "compiled"        # "compiled" (C residual, timestep.CompiledRadau5) or
+                                     # "reference" (numpy model, timestep.Radau5): compiled.STEPPERS
     jacobian: str = "midpoint"       # Jacobian policy of the Radau stepper (see timestep)
     refresh_every: int = 2           # midpoint policy: fresh Jacobian every this many steps
     planar: bool = False             # xz problem only (y components frozen at zero)
@@ -372,8 +374,10 @@ def _settle(u0, ut0, N, spp, force, G, cfg, omega, amp_floor, nus, t_end):
     period = 2 * math.pi / omega
     h = period / spp
     n_steps = int(math.ceil(t_end / h))
-    stepper = Radau5(res, jac, h, newton_tol=cfg.newton_tol, weights=_weights(N, idx),
-                     jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
+    from .compiled import make_stepper
+    stepper = make_stepper(cfg.stepper, N, force, G, c, idx, res, jac, h,
+                           newton_tol=cfg.newton_tol, weights=_weights(N, idx),
+                           jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
     n_f = model.state_size(N)
     tip_ix = _tip_indices(N, idx)
     ts, tips = [], []

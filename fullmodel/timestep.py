@@ -236,6 +236,105 @@ class Radau5:
         return u + Z[2], K[2]
 
 
+# the coefficient arrays the compiled stage loops read (fullmodel/residual.c)
+_C_AINV = np.ascontiguousarray(AINV)
+_C_TI_RE = np.ascontiguousarray(TI_EIG[:2].real)
+_C_TI_IM = np.ascontiguousarray(TI_EIG[:2].imag)
+_C_T0 = np.ascontiguousarray(T_EIG[:, 0].real)
+_C_T1_RE = np.ascontiguousarray(T_EIG[:, 1].real)
+_C_T1_IM = np.ascontiguousarray(T_EIG[:, 1].imag)
+_C_COEFFICIENTS = (_C_AINV, _C_TI_RE, _C_TI_IM, _C_T0, _C_T1_RE, _C_T1_IM)
+
+
+@dataclass
+class CompiledRadau5(Radau5):
+    """:class:`Radau5` with its inner loop compiled: the same scheme, step logic and policies.
+
+    ``problem`` is a ``fullmodel.compiled.Problem``; ``residual``/``jacobians`` are its methods.
+    Per Newton iteration one C call forms the three stage residuals and their eigenbasis
+    transform (the right-hand sides of the real and the complex system), LAPACK's getrs solves
+    both with the LU factors of (J + g/h E) and (J + (a + ib)/h E), and a second C call
+    back-transforms, updates Z and returns the scaled norm: the same arithmetic as
+    :meth:`Radau5._newton` up to the order of rounding.  Default policy "lazy": with a fixed step
+    the factors stay valid until the contraction rate exceeds ``refresh_rate``, so a Jacobian
+    and its two factorisations are paid only when the state has moved enough to slow Newton.
+    """
+    problem: object = None
+    jacobian: str = "lazy"
+
+    def __post_init__(self):
+        super().__post_init__()
+        self._J = self._E = self._pair = None
+        self._out = np.empty(2)
+        self._coef = tuple(a.ctypes.data for a in _C_COEFFICIENTS)
+
+    def _factor(self, u, ut, h):
+        n = self.problem.n
+        if self._J is None:
+            self._J, self._E = np.empty((12, 12, n)), np.empty((3, 3, n))
+        # the pointwise parts of J and E, in place: the factors point into them
+        self.problem.pointwise(u, ut, out=(self._J, self._E))
+        self.stats.jacobian_evaluations += 1
+        self._refactor(h)
+
+    def _refactor(self, h):
+        # a singular Newton matrix fails the step (as a zero pivot of Radau5's LU does, through
+        # non-finite increments): the step is then retried as there
+        from .compiled import SingularFactor
+        try:
+            self._pair = self.problem.factor_pair(self._J, self._E, LAM[0].real / h, LAM[1] / h,
+                                                  reuse=self._pair)
+            self._lu = self._pair
+        except SingularFactor:
+            self._lu = (None, None)
+        self._lu_h = h
+        self.stats.factorisations += 1
+
+    def _newton(self, u, h, Z):
+        """:meth:`Radau5._newton` (same iteration and stopping rules) with the compiled loop."""
+        P = self.problem
+        u = np.ascontiguousarray(u, float)
+        Z = np.array(Z, float, order="C")
+        w = np.ascontiguousarray(self._wt(u), float)
+        F0, F1 = self._lu
+        if F0 is None:
+            return Z, (AINV @ Z) / h, False, float("inf")
+        out = self._out
+        prev = None
+        theta_prev = None
+        rate = 0.0
+        iterate = P.iteration_call(u, Z, h, F0, F1, w, self._coef, out)
+        for it in range(self.max_iter):
+            ok = iterate()
+            self.stats.residual_evaluations += 3
+            if not ok:
+                return Z, (AINV @ Z) / h, False, float("inf")
+            self.stats.newton_iterations += 1
+            nrm, amax = float(out[0]), float(out[1])
+            if not math.isfinite(nrm):
+                return Z, (AINV @ Z) / h, False, float("inf")
+            if nrm <= 1e-3 * self.newton_tol:
+                return Z, (AINV @ Z) / h, True, rate
+            if prev is not None:
+                theta = nrm / prev if prev > 0 else 0.0
+                rate = math.sqrt(theta * theta_prev) if theta_prev is not None else theta
+                theta_prev = theta
+                if rate >= 1.0:
+                    floor = 1e3 * np.finfo(float).eps * max(1.0, float(np.max(np.abs(u))))
+                    if amax <= floor:
+                        return Z, (AINV @ Z) / h, True, rate
+                    return Z, (AINV @ Z) / h, False, rate
+                if rate / (1 - rate) * nrm <= self.newton_tol:
+                    return Z, (AINV @ Z) / h, True, rate
+            prev = nrm
+        return Z, (AINV @ Z) / h, False, rate
+
+
+def compiled_stepper(problem, h: float, **options) -> CompiledRadau5:
+    """A :class:`CompiledRadau5` for a ``fullmodel.compiled.Problem`` (options as Radau5's)."""
+    return CompiledRadau5(problem.residual, problem.jacobians, h, problem=problem, **options)
+
+
 def integrate(stepper: Radau5, u0, ut0, t0: float, n_steps: int,
               observe: Callable | None = None, every: int = 1):
     """Take n_steps fixed steps from (t0, u0); call observe(t, u, ut) every ``every`` steps.
