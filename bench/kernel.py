@@ -5,12 +5,16 @@ One problem, eq. (amplitude shear) with dF = 0.1, G = 1 from A(0) = (0.01, 0.003
 t = 30 (past the approach to the limit cycle, a whirling state), at tolerances 1e-6, 1e-9, 1e-12
 (rtol = tol, atol = tol / 100 since |A| ~ 0.03), integrated by
 
-* this kernel (C DOP853, one Python call per trajectory, and per trajectory inside a batch call),
+* this kernel (C DOP853, one Python call per trajectory through the single-call extension and
+  through ctypes, and per trajectory inside a batch call),
 * scipy.integrate.solve_ivp(method="DOP853") with a numpy right-hand side,
 * JiTCODE (compiled right-hand side, scipy's Fortran dop853 via scipy.integrate.ode),
 
-all measured in this one run. The error is the max-norm difference at t = 30 from a 30-digit
-Taylor-series reference (crosscheck.amplitude_equation), divided by max |y|.
+all measured in this one run. The single call's overhead (issue 19) is its CPU time per
+trajectory minus that within a one-thread batch, split into the library's single-run code (timed
+in a C loop, codegen/single_call.c ``repeat``) and the Python call. The error is the max-norm
+difference at t = 30 from a 30-digit Taylor-series reference (crosscheck.amplitude_equation),
+divided by max |y|.
 
 Builds: the same kernel compiled with the earlier contracting flags (-ffp-contract=fast), with
 the default codegen.build.CFLAGS (contraction and vectorisation off: every operation rounded as
@@ -65,6 +69,10 @@ N_RHS = 100_000 if SMOKE else 10_000_000
 BUILD_TOL = 1e-9
 #: targets (issue 4)
 TARGET_IVP, TARGET_JIT, TARGET_NS, TARGET_THROUGHPUT = 200, 10, 20.0, 50_000
+#: targets of the single call (issue 19): its overhead (CPU time per trajectory, single call
+#: minus within a one-thread batch) and its speed-up over solve_ivp at equal error, both at
+#: these tolerances
+TARGET_OVERHEAD_US, TARGET_IVP_SINGLE, SINGLE_TOLS = 1.0, 300, (1e-6, 1e-9)
 
 #: the flags of the kernel before issue 15 (FMA contraction on, SLP vectorisation off, the host's
 #: tuning), kept here to measure what the arithmetic contract costs
@@ -88,6 +96,21 @@ def best_time(fn, repeats, inner=1):
         c0, t0 = time.process_time(), time.perf_counter()
         for _ in range(inner):
             r = fn()
+        wall.append((time.perf_counter() - t0) / inner)
+        cpu.append((time.process_time() - c0) / inner)
+    wall.sort()
+    return min(cpu), wall[0], wall[len(wall) // 2], r
+
+
+def best_time_calls(fn, args, repeats, inner):
+    """As :func:`best_time` for ``fn(*args)``, called in a plain loop (five positional
+    arguments: the loop makes the call as a caller's code makes it, with no wrapper between)."""
+    a0, a1, a2, a3, a4 = args
+    cpu, wall = [], []
+    for _ in range(repeats):
+        c0, t0 = time.process_time(), time.perf_counter()
+        for _ in range(inner):
+            r = fn(a0, a1, a2, a3, a4)
         wall.append((time.perf_counter() - t0) / inner)
         cpu.append((time.process_time() - c0) / inner)
     wall.sort()
@@ -207,6 +230,7 @@ def main():
         return float(np.max(np.abs(np.asarray(y) - R)) / scale)
 
     from scipy.integrate import solve_ivp
+    same_paths, c_loop = {}, {}
     f_np = numpy_rhs(p)
     t0 = time.perf_counter()
     ode = jitcode_problem(p)
@@ -214,12 +238,26 @@ def main():
 
     rows = {}
     Yrep = np.tile(Y0, (NBATCH, 1))
+    kern_ctypes = Kernel("full", equation=eq, single_call="ctypes")
+    # the C loop of the library's single-run entry (no Python between the calls), extension only
+    binding = getattr(kern.integrate, "__self__", None) if kern.single_call_path == "extension" \
+        else None
     for tol in TOLS:
         rtol, atol = tol, 1e-2 * tol
-        # kernel: one Python call per trajectory
-        c, b, m, tr = best_time(lambda: kern.integrate(Y0, T_END, p, rtol, atol), REPEATS[0],
-                                inner=INNER[0])
+        # kernel: one Python call per trajectory, called as a caller's loop calls it (no lambda
+        # between: its cost is the benchmark's, not the call's)
+        c, b, m, tr = best_time_calls(kern.integrate, (Y0, T_END, p, rtol, atol), REPEATS[0],
+                                      INNER[0])
         rows[("kernel", tol)] = (err_of(tr.y_final), c, b, m, tr.nfev)
+        c, b, m, tc = best_time_calls(kern_ctypes.integrate, (Y0, T_END, p, rtol, atol),
+                                      REPEATS[0], INNER[0])
+        rows[("kernel, ctypes path", tol)] = (err_of(tc.y_final), c, b, m, tc.nfev)
+        same_paths[tol] = all(np.array_equal(getattr(tr, f), getattr(tc, f))
+                              for f in ("t", "y", "y_final")) and tr.nfev == tc.nfev
+        if binding is not None:
+            c, b, m, _ = best_time(lambda: binding.repeat(INNER[0], Y0, T_END, p, rtol, atol),
+                                   REPEATS[0])
+            c_loop[tol] = c / INNER[0]
         # kernel: per trajectory inside one single-thread batch call
         c, b, m, bt = best_time(lambda: kern.integrate_batch(Yrep, p, T_END, rtol, atol,
                                                              threads=1), REPEATS[1])
@@ -239,7 +277,7 @@ def main():
         c, b, m, yj = best_time(run_jit, REPEATS[3], inner=INNER[1])
         rows[("jitcode", tol)] = (err_of(yj), c, b, m, None)
 
-    methods = ["kernel", "kernel batch", "solve_ivp", "jitcode"]
+    methods = ["kernel", "kernel, ctypes path", "kernel batch", "solve_ivp", "jitcode"]
     n_ns = 1 if SMOKE else 5
     ns_rhs = [kern.ns_per_rhs(Y0, p, n=N_RHS) for _ in range(n_ns)]
     ns_rhs_cpu = [kern.ns_per_rhs(Y0, p, n=N_RHS, cpu=True) for _ in range(n_ns)]
@@ -302,9 +340,38 @@ def main():
             w(f"| {mname} | {tol:.0e} | {g2(e)} | {g2(c * 1e6)} us | {g2(b * 1e6)} us | "
               f"{g2(m * 1e6)} us | {nf if nf is not None else 'n/a'} |")
     w("")
-    w("`kernel`: `Kernel.integrate` (one Python call per trajectory, step record returned); "
-      "`kernel batch`: per trajectory within one `integrate_batch` call of "
-      f"{NBATCH} rows on one thread. JiTCODE compile time (excluded): {t_jit_compile:.1f} s.")
+    w(f"`kernel`: `Kernel.integrate` (one Python call per trajectory, step record returned), "
+      f"through the path `{kern.single_call_path}`; `kernel, ctypes path`: the same call "
+      "through ctypes (`single_call=\"ctypes\"`, same library); `kernel batch`: per trajectory "
+      f"within one `integrate_batch` call of {NBATCH} rows on one thread. JiTCODE compile time "
+      f"(excluded): {t_jit_compile:.1f} s.")
+    w("")
+    w("## Single-call overhead (issue 19)")
+    w("")
+    w(f"Single-call path: **{kern.single_call_path}**"
+      + ("" if kern.single_call_path == "extension" else
+         " (the extension could not be built here: see the note on stderr)")
+      + ". Overhead = CPU time per trajectory of the single call minus that within the batch "
+      "(same build, this run). Split into the library's single-run code (its `sf_integrate`, "
+      "which also keeps the step record, called in a C loop with no Python between: "
+      "`C loop - batch`) and the Python call itself (`single - C loop`). Single and ctypes "
+      "calls give the same t, y, y_final and evaluation count: \"same bits\".")
+    w("")
+    w("| tol | single call | ctypes path | batch | overhead | of which library code "
+      "| of which the call | same bits |")
+    w("|---|---|---|---|---|---|---|---|")
+    for tol in TOLS:
+        s1, s2, bt = (rows[(mm, tol)][1] for mm in ("kernel", "kernel, ctypes path",
+                                                     "kernel batch"))
+        cl = c_loop.get(tol)
+        lib = "n/a" if cl is None else f"{(cl - bt) * 1e6:.1f} us"
+        call = "n/a" if cl is None else f"{(s1 - cl) * 1e6:.1f} us"
+        w(f"| {tol:.0e} | {s1 * 1e6:.1f} us | {s2 * 1e6:.1f} us | {bt * 1e6:.1f} us | "
+          f"{(s1 - bt) * 1e6:.1f} us | {lib} | {call} | "
+          f"{'yes' if same_paths[tol] else 'NO'} |")
+    w("")
+    w("Times to 0.1 us: the run-to-run spread of these CPU-time differences on this shared "
+      "machine is about 0.1-0.3 us (between runs of this benchmark).")
     w("")
     w("## Speed-up of the kernel per trajectory (CPU time; wall time in brackets)")
     w("")
@@ -348,7 +415,9 @@ def main():
     w("")
     w(f"Targets (issue 4): >= {TARGET_IVP}x solve_ivp and >= {TARGET_JIT}x JiTCODE per "
       f"trajectory at equal error; < {TARGET_NS:g} ns per RHS call; >= {TARGET_THROUGHPUT:,} "
-      "trajectories/s at tol 1e-9 (dF = 0.1, G = 1) on both cores.")
+      "trajectories/s at tol 1e-9 (dF = 0.1, G = 1) on both cores. Issue 19, for the single "
+      f"call at tol {' and '.join(f'{t:.0e}' for t in SINGLE_TOLS)}: overhead < "
+      f"{TARGET_OVERHEAD_US:g} us and >= {TARGET_IVP_SINGLE}x solve_ivp at equal error.")
     w("")
     w("## Builds: what the arithmetic contract costs (issue 15)")
     w("")
@@ -372,18 +441,36 @@ def main():
         f"x{r['batch'] / base['batch']:.2f}" for r in builds[1:]) + ".")
     text = "\n".join(lines) + "\n"
 
-    config.write("kernel", text, summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err))
+    config.write("kernel", text, summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err,
+                                              kern.single_call_path))
     print(text)
     return 0
 
 
-def summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err):
-    """The kernel's summary (bench/report.py format): the issue-4 targets, and the builds."""
+def summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err, path):
+    """The kernel's summary (bench/report.py format): the issue-4 and issue-19 targets, and the
+    builds."""
     row = report.row
     ns = min(ns_rhs_cpu)
     out = [row("kernel right-hand side (CPU time per call)", f"{ns:.1f} ns", f"< {TARGET_NS:g} ns",
                ns < TARGET_NS)]
-    tols = " / ".join(f"{t:.0e}".replace("e-0", "e-") for t in TOLS)
+
+    def short(t):
+        return f"{t:.0e}".replace("e-0", "e-")
+
+    tols = " / ".join(short(t) for t in TOLS)
+    stols = [t for t in SINGLE_TOLS if t in TOLS]
+    over = [rows[("kernel", t)][1] - rows[("kernel batch", t)][1] for t in stols]
+    out.append(row(f"kernel single call ({path}): overhead over the batch per trajectory, CPU "
+                   f"time, tol {' / '.join(short(t) for t in stols)}",
+                   " / ".join(f"{o * 1e6:.1f} us" for o in over), f"< {TARGET_OVERHEAD_US:g} us",
+                   max(over) < TARGET_OVERHEAD_US * 1e-6))
+    vals = [ratio_equal_err("solve_ivp", t, "kernel") for t in stols]
+    out.append(row(f"kernel vs solve_ivp (DOP853) at equal error, single call ({path}), tol "
+                   f"{' / '.join(short(t) for t in stols)}",
+                   " / ".join("n/a" if v is None else f"{v:.0f}x" for v in vals),
+                   f">= {TARGET_IVP_SINGLE}x",
+                   all(v is not None and v >= TARGET_IVP_SINGLE for v in vals)))
     for mine, label in (("kernel", "single call"), ("kernel batch", "batch")):
         for other, tgt in (("solve_ivp", TARGET_IVP), ("jitcode", TARGET_JIT)):
             vals = [ratio_equal_err(other, t, mine) for t in TOLS]

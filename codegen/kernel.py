@@ -10,7 +10,7 @@ and the DOP853 template; ``Kernel.for_problem(problem, restriction)`` asks a reg
   ``steady_residual(Abar, nu, p)``: eq. (amplitude steady);
 * ``integrate(y0, t_end, p, rtol, atol, t_eval=None)``: one trajectory (adaptive DOP853, dense
   output at ``t_eval``, events: limit cycle, blow-up, decay), called through the single-call
-  extension (codegen/single_call.c, under a microsecond a call) where it can be built, else
+  extension (codegen/single_call.c, about 1 us a call; bench/kernel.py) where it can be built, else
   through ctypes: the same library function either way, the same bits;
 * ``integrate_batch(Y0, P, t_end, rtol, atol, threads=0)``: many trajectories in one call, on
   POSIX threads.
@@ -241,8 +241,8 @@ class Kernel:
     libraries built with different flags agree to the integrator's error control, not bitwise.
 
     ``single_call``: how ``integrate`` reaches the library. "extension" (a CPython extension,
-    codegen/single_call.c, that calls the library's sf_integrate directly: under a microsecond
-    of overhead a call), "ctypes" (through ctypes, about 7 us a call), or "auto" (the default:
+    codegen/single_call.c, that calls the library's sf_integrate directly: about 1 us of
+    overhead a call), "ctypes" (about 16 us; bench/kernel.py measures both), or "auto" (the default:
     the extension, or ctypes with a one-line note on stderr if the extension cannot be built,
     e.g. without Python's headers). Both call the same library function, so their results are
     identical bit for bit; ``single_call_path`` says which one runs.
@@ -308,7 +308,7 @@ class Kernel:
             if str(exc) not in _NOTED:
                 _NOTED.add(str(exc))
                 print(f"codegen: note: single-call extension unavailable ({exc}); "
-                      "Kernel.integrate runs through ctypes (same results, ~7 us more a call)",
+                      "Kernel.integrate runs through ctypes (same results, ~15 us more a call)",
                       file=sys.stderr)
             return
         if ext.NOPT != _NOPT:

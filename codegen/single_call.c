@@ -6,8 +6,8 @@
  * and builds the Trajectory. It computes no floating-point value itself, so its results are the
  * ctypes path's bit for bit (the same machine code of the same library does the arithmetic); the
  * kernel library stays plain C, usable without Python. What it saves is the Python and ctypes
- * work of the ctypes path (argument objects, a per-thread workspace, numpy calls), about 7 us a
- * call, which for a short run is as much as the integration.
+ * work of the ctypes path (argument objects, a per-thread workspace, numpy calls), about 15 us
+ * a call on the benchmark's machine, which for a short run is as much as the integration.
  *
  * It takes the common case only: y0 and p float64 ndarrays or lists/tuples of floats of the right
  * length, scalars float or small int, t_eval None, every value acceptable to the ctypes path's
