@@ -468,8 +468,8 @@ class Kernel:
         """
         # This is the ctypes path. With the single-call extension bound (``single_call_path``
         # "extension") the instance's ``integrate`` is the extension's, with this signature and
-        # these results; it runs the common case itself and hands every other call (t_eval,
-        # unusual types, bad input) to this method.
+        # these results; it runs the common case itself and hands every other call (unusual
+        # types, bad input) to this method.
         self._check_tolerances(rtol, atol)
         y0 = np.asarray(y0, dtype=np.float64)
         p = np.asarray(p, dtype=np.float64)

@@ -9,9 +9,9 @@
  * work of the ctypes path (argument objects, a per-thread workspace, numpy calls), about 15 us
  * a call on the benchmark's machine, which for a short run is as much as the integration.
  *
- * It takes the common case only: y0 and p float64 ndarrays or lists/tuples of floats of the right
- * length, scalars float or small int, t_eval None, every value acceptable to the ctypes path's
- * checks. Anything else it declines (returns NotImplemented) and codegen/kernel.py runs the ctypes
+ * It takes the common case only: y0, p and t_eval float64 ndarrays or lists/tuples of floats
+ * of the right length (t_eval may be None), scalars float or small int, every value acceptable to
+ * the ctypes path's checks. Anything else it declines (returns NotImplemented) and codegen/kernel.py runs the ctypes
  * path, which checks the input and raises its usual errors, or converts what numpy converts.
  *
  * Thread safety: no mutable state outside the call's stack (workspace and the lent step-record
@@ -178,14 +178,14 @@ static PyObject *view(Block *block, Py_ssize_t offset, int nd, npy_intp *dims)
     return a;
 }
 
-/* The arguments a (in PARAMS order) of sf_integrate as the ctypes path makes them; 0 if
- * declined (input left to the ctypes path). x: t_end, rtol, atol, t0. */
+/* The arguments a (in PARAMS order) of sf_integrate as the ctypes path makes them, but t_eval;
+ * 0 if declined (input left to the ctypes path). x: t_end, rtol, atol, t0. */
 static int parse(Binding *self, PyObject *const *a, double *y, double *p, double *x,
                  double *opts)
 {
     double lc_tol;
     memset(opts, 0, sizeof(double) * NOPT);
-    if (a[T_EVAL] != Py_None || !vector(a[Y0], self->dim, y) || !vector(a[P], self->npar, p)
+    if (!vector(a[Y0], self->dim, y) || !vector(a[P], self->npar, p)
         || !scalar(a[T_END], x + 0) || !scalar(a[RTOL], x + 1) || !scalar(a[ATOL], x + 2)
         || !scalar(a[T0], x + 3) || !option(a[FIRST_STEP], opts + 0)
         || !option(a[MAX_STEP], opts + 1) || !option(a[MAX_STEPS], opts + 2)
@@ -200,6 +200,86 @@ static int parse(Binding *self, PyObject *const *a, double *y, double *p, double
     return 1;
 }
 
+/* t_eval as the ctypes path takes it (np.ascontiguousarray(np.atleast_1d(t_eval), float64), then
+ * sorted and inside [t0, t_end]): a C-contiguous native float64 ndarray of one dimension is used
+ * in place and returned as t, as ascontiguousarray returns it; a list or tuple of floats/small
+ * ints is copied into a new array *t_arr. 0: declined (other types, NaN, a failed check). */
+static int times(PyObject *o, double t0, double t_end, const double **te, npy_intp *n,
+                 PyObject **t_arr)
+{
+    if (PyArray_CheckExact(o)) {
+        PyArrayObject *a = (PyArrayObject *)o;
+        if (PyArray_TYPE(a) != NPY_DOUBLE || PyArray_NDIM(a) != 1 || !PyArray_ISCARRAY_RO(a)
+            || !PyArray_ISNOTSWAPPED(a))
+            return 0;
+        *te = PyArray_DATA(a);
+        *n = PyArray_DIM(a, 0);
+        Py_INCREF(o);
+        *t_arr = o;
+    } else if (PyList_CheckExact(o) || PyTuple_CheckExact(o)) {
+        *n = PySequence_Fast_GET_SIZE(o);
+        Block *b = new_block(*n);
+        if (!b)
+            return -1;
+        PyObject **items = PySequence_Fast_ITEMS(o);
+        for (npy_intp i = 0; i < *n; i++)
+            if (!scalar(items[i], b->data + i)) {
+                Py_DECREF(b);
+                return 0;
+            }
+        *te = b->data;
+        npy_intp dims[1] = {*n};
+        if (!(*t_arr = view(b, 0, 1, dims)))
+            return -1;
+    } else {
+        return 0;
+    }
+    const double *t = *te;
+    for (npy_intp i = 0; i < *n; i++)
+        if (isnan(t[i]) || (i > 0 && t[i] < t[i - 1]))
+            goto decline;
+    if (*n && (t[0] < t0 || t[*n - 1] > t_end))
+        goto decline;
+    return 1;
+decline:
+    Py_CLEAR(*t_arr);
+    return 0;
+}
+
+/* The step record as the arrays t (n,) and y (n, dim) sharing one block. */
+static int record_arrays(Binding *self, sf_record *rec, const double *rec_t, const double *rec_y,
+                         PyObject **t_arr, PyObject **y_arr)
+{
+    const int dim = self->dim;
+    const npy_intp n = rec->n;
+    npy_intp tdims[1] = {n}, ydims[2] = {n, dim};
+    Block *record = new_block(n * (dim + 1) + 1);
+    if (!record)
+        return -1;
+    if (rec->external) {
+        memcpy(record->data, rec_t, sizeof(double) * n);
+        memcpy(record->data + n, rec_y, sizeof(double) * n * dim);
+    } else {
+        /* the record moved to the library's memory: fetch it (and free it there) */
+        double *buf = PyMem_Malloc(sizeof(double) * (size_t)(n * (dim + 1) + 1));
+        if (!buf) {
+            Py_DECREF(record);
+            PyErr_NoMemory();
+            return -1;
+        }
+        self->take(rec, buf);
+        for (npy_intp k = 0; k < n; k++) {
+            record->data[k] = buf[k * (dim + 1)];
+            memcpy(record->data + n + k * dim, buf + k * (dim + 1) + 1, sizeof(double) * dim);
+        }
+        PyMem_Free(buf);
+    }
+    Py_INCREF(record);
+    *t_arr = view(record, 0, 1, tdims);
+    *y_arr = view(record, n, 2, ydims);
+    return *t_arr && *y_arr ? 0 : -1;
+}
+
 /* The run of Kernel.integrate for the arguments a (in PARAMS order): a Trajectory (whatever its
  * status), or NotImplemented if declined (input left to the ctypes path). */
 static PyObject *run(Binding *self, PyObject *const *a)
@@ -209,47 +289,44 @@ static PyObject *run(Binding *self, PyObject *const *a)
     if (!parse(self, a, y, p, x, opts))
         Py_RETURN_NOTIMPLEMENTED;
     const double t_end = x[0], rtol = x[1], atol = x[2], t0 = x[3];
-
-    /* the step record in buffers lent from this stack frame, as the ctypes path lends its
-     * per-thread ones; a longer run moves to memory of the library's own */
-    const long rows = RECORD_Y / dim < RECORD_ROWS ? RECORD_Y / dim : RECORD_ROWS;
-    double rec_t[RECORD_ROWS], rec_y[RECORD_Y];
-    sf_record rec = {rec_t, rec_y, 0, rows, 1};
-    int st;
-    Py_BEGIN_ALLOW_THREADS
-    st = self->integrate(p, t0, y, t_end, rtol, atol, opts, NULL, 0, NULL, &rec, out);
-    Py_END_ALLOW_THREADS
-
-    const npy_intp n = rec.n;
-    npy_intp tdims[1] = {n}, ydims[2] = {n, dim}, fdims[1] = {dim};
+    npy_intp fdims[1] = {dim};
     PyObject *t_arr = NULL, *y_arr = NULL, *f_arr = NULL;
-    Block *record = new_block(n * (dim + 1) + 1), *final = new_block(dim);
-    if (record) {
-        if (rec.external) {
-            memcpy(record->data, rec_t, sizeof(double) * n);
-            memcpy(record->data + n, rec_y, sizeof(double) * n * dim);
-        } else {
-            /* the record moved to the library's memory: fetch it (and free it there) */
-            double *buf = PyMem_Malloc(sizeof(double) * (size_t)(n * (dim + 1) + 1));
-            if (buf) {
-                self->take(&rec, buf);
-                for (npy_intp k = 0; k < n; k++) {
-                    record->data[k] = buf[k * (dim + 1)];
-                    memcpy(record->data + n + k * dim, buf + k * (dim + 1) + 1,
-                           sizeof(double) * dim);
-                }
-                PyMem_Free(buf);
-            } else {
-                PyErr_NoMemory();
-                Py_CLEAR(record);
-            }
+    int st;
+    if (a[T_EVAL] == Py_None) {
+        /* the step record in buffers lent from this stack frame, as the ctypes path lends its
+         * per-thread ones; a longer run moves to memory of the library's own */
+        const long rows = RECORD_Y / dim < RECORD_ROWS ? RECORD_Y / dim : RECORD_ROWS;
+        double rec_t[RECORD_ROWS], rec_y[RECORD_Y];
+        sf_record rec = {rec_t, rec_y, 0, rows, 1};
+        Py_BEGIN_ALLOW_THREADS
+        st = self->integrate(p, t0, y, t_end, rtol, atol, opts, NULL, 0, NULL, &rec, out);
+        Py_END_ALLOW_THREADS
+        if (record_arrays(self, &rec, rec_t, rec_y, &t_arr, &y_arr) < 0)
+            st = 0;     /* the error is set: t_arr or y_arr is NULL, nothing is returned */
+    } else {
+        const double *te = NULL;
+        npy_intp n = 0;
+        int ok = times(a[T_EVAL], t0, t_end, &te, &n, &t_arr);
+        if (ok <= 0) {
+            if (ok < 0)
+                return NULL;
+            Py_RETURN_NOTIMPLEMENTED;
         }
+        /* y at t_eval, NaN where the run does not reach (np.full((n, dim), nan) there) */
+        Block *ye = new_block(n * dim);
+        if (!ye) {
+            Py_DECREF(t_arr);
+            return NULL;
+        }
+        for (npy_intp i = 0; i < n * dim; i++)
+            ye->data[i] = NAN;
+        Py_BEGIN_ALLOW_THREADS
+        st = self->integrate(p, t0, y, t_end, rtol, atol, opts, te, (long)n, ye->data, NULL, out);
+        Py_END_ALLOW_THREADS
+        npy_intp ydims[2] = {n, dim};
+        y_arr = view(ye, 0, 2, ydims);
     }
-    if (record) {
-        Py_INCREF(record);
-        t_arr = view(record, 0, 1, tdims);
-        y_arr = view(record, n, 2, ydims);
-    }
+    Block *final = new_block(dim);
     if (final) {
         memcpy(final->data, out, sizeof(double) * dim);
         f_arr = view(final, 0, 1, fdims);

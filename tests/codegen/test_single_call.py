@@ -106,10 +106,35 @@ def test_same_bits_as_ctypes(pair, case):
         assert a.naccept > 512
 
 
-def test_t_eval_and_keywords_same_bits(pair):
+T_EVALS = {
+    "array": np.linspace(0.0, 30.0, 7),
+    "list": [0.0, 1.5, 1.5, 29.0],
+    "one point": [30.0],
+    "empty": [],
+    "strided (copied)": np.linspace(0.0, 30.0, 14)[::2],
+    "float32 (converted)": np.linspace(0.0, 30.0, 7, dtype=np.float32),
+    "scalar": 3.0,
+    "after an event": np.linspace(0.0, 200.0, 5),
+}
+
+
+@pytest.mark.parametrize("case", list(T_EVALS))
+def test_t_eval_same_bits(pair, case):
     ext, ref, p = pair
-    te = np.linspace(0.0, 30.0, 7)
-    same(ext.integrate(Y0, 30.0, p, 1e-9, 1e-11, te), ref.integrate(Y0, 30.0, p, 1e-9, 1e-11, te))
+    te = T_EVALS[case]
+    kw = dict(blowup=0.02) if case == "after an event" else {}
+    pp = af.params(0.3, 0.0) if kw else p
+    a = ext.integrate(Y0 * 3 if kw else Y0, 200.0, pp, 1e-9, 1e-11, te, **kw)
+    b = ref.integrate(Y0 * 3 if kw else Y0, 200.0, pp, 1e-9, 1e-11, te, **kw)
+    same(a, b)
+    if case == "array":
+        assert a.t is te                # as np.ascontiguousarray returns it
+    if kw:
+        assert a.status == 2 and np.isnan(a.y[-1]).all()
+
+
+def test_keywords_same_bits(pair):
+    ext, ref, p = pair
     kw = dict(y0=Y0, p=p, t_end=12.0, atol=1e-12, rtol=1e-10, limit_cycle_tol=None)
     same(ext.integrate(**kw), ref.integrate(**kw))
 
@@ -139,6 +164,11 @@ BAD = {
     "lc_tol 0": ((Y0, 1.0, "p", 1e-9, 1e-11), {"limit_cycle_tol": 0.0}),
     "lc periods None": ((Y0, 1.0, "p", 1e-9, 1e-11), {"limit_cycle_periods": None}),
     "t_eval unsorted": ((Y0, 1.0, "p", 1e-9, 1e-11, [0.5, 0.2]), {}),
+    "t_eval before t0": ((Y0, 1.0, "p", 1e-9, 1e-11, np.array([-0.5, 0.2])), {}),
+    "t_eval after t_end": ((Y0, 1.0, "p", 1e-9, 1e-11, [0.5, 2.0]), {}),
+    "t_eval NaN": ((Y0, 1.0, "p", 1e-9, 1e-11, [0.5, float("nan")]), {}),
+    "t_eval 2-D": ((Y0, 1.0, "p", 1e-9, 1e-11, np.zeros((2, 2))), {}),
+    "t_eval text": ((Y0, 1.0, "p", 1e-9, 1e-11, ["a"]), {}),
     "unknown keyword": ((Y0, 1.0, "p"), {"rtoll": 1e-9}),
     "keyword twice": ((Y0, 1.0, "p", 1e-9), {"rtol": 1e-9}),
     "too many positional": ((Y0, 1.0, "p", 1e-9, 1e-11, None, 0.0), {}),
@@ -161,10 +191,12 @@ def test_bad_input_like_ctypes(pair, case):
     a = _outcome(lambda: ext.integrate(*args, **kw))
     b = _outcome(lambda: ref.integrate(*args, **kw))
     if a[0] == "returned":
-        # numpy stores None as NaN in the ctypes path's options: the run is made, on both paths
-        assert b[0] == "returned" and case in ("step budget, no raise", "lc periods None")
+        # runs the ctypes path makes (numpy stores None as NaN in its options; its t_eval check
+        # lets NaN through), made on both paths alike
+        returned = {"step budget, no raise": -2, "lc periods None": 0, "t_eval NaN": 0}
+        assert b[0] == "returned" and case in returned
         same(a[1], b[1])
-        assert a[1].status == (-2 if case.startswith("step budget") else 0)
+        assert a[1].status == returned[case]
     else:
         assert a == b
         assert a[0] in (ValueError, TypeError, FloatingPointError, IntegrationError)
