@@ -43,6 +43,7 @@ GENERATED = clikit.GENERATED
 def _register():
     from . import commands  # noqa: F401  (registers the built-in subcommands)
     from . import cli_time  # noqa: F401  (registers run and sweep: the full model in time)
+    from . import cli_orbit  # noqa: F401  (registers orbit and continue: periodic states)
 
 
 APP = clikit.App(PROG, "Full filament model of Section 2, solved numerically (validation of the "

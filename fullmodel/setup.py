@@ -100,7 +100,8 @@ DRAG_C = default_drag()
 
 
 #: the subcommands of ``python -m fullmodel`` and what each needs of a problem (:func:`refusal`)
-COMMANDS = ("coefficients", "eigenvalues", "thresholds", "figures", "run", "sweep")
+COMMANDS = ("coefficients", "eigenvalues", "thresholds", "figures", "run", "sweep", "orbit",
+            "continue")
 
 
 def refusal(s: Setup, command: str, G=()) -> str | None:
@@ -124,6 +125,9 @@ def refusal(s: Setup, command: str, G=()) -> str | None:
     if s.harmonic and command in ("run", "sweep"):
         return (f"{command} --scenario {s.name}: the full model's stepper integrates steady flows "
                 "only (time-dependent flows are not supported)")
+    if s.harmonic and command in ("orbit", "continue"):
+        return (f"{command} --scenario {s.name}: the orbit solver takes an autonomous problem "
+                "(a steady flow); a time-periodic flow is not supported")
     if command == "figures" and (s.harmonic or not s.steady):
         return (f"figures --scenario {s.name}: the figures are of the steady shear (thresholds "
                 "over G, the validity map); use --scenario steady-shear")
