@@ -4,11 +4,15 @@ Writes fullmodel_time.md (bench/config.py) with
   1. convergence in space: the exact rotating whirl (no time error) at dF = 0.1 against N;
   2. convergence in time and work-precision: Radau IIA runs started on the exact whirl of the same
      N, error of the radius and of nu against the rotating-frame value, CPU time per unit time;
+  2b. the time-stepper alone, compiled (timestep.CompiledRadau5) against today's solver
+     (timestep.Radau5 on the numpy model) in the same run: CPU per unit time, speed-up (target
+     >= 10x) and the errors against the exact whirl (equal accuracy);
   3. the resolution and step needed for 4 digits of the whirling radius at dF = 0.1;
   4. the sweep's throughput (runs/s) on a LocalCluster of 1 and of 2 workers (tiny runs);
-and the summary fullmodel_time.json (sections 3 and 4; see bench/report.py).
+and the summary fullmodel_time.json (sections 2b, 3 and 4; see bench/report.py).
 Run: ``python -m bench.fullmodel_time`` from the project root (or via ``python -m bench``).
-The smoke run: two resolutions, one short run, one sweep of two runs on one worker.
+The smoke run: two resolutions, one short run, one stepper comparison at N = 12, one sweep of
+two runs on one worker.
 """
 from __future__ import annotations
 
@@ -24,6 +28,8 @@ for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 
 from bench import config  # noqa: E402
+import numpy as np  # noqa: E402
+
 from fullmodel import readout, runs, sweep, whirling  # noqa: E402
 
 DF = 0.1
@@ -70,6 +76,91 @@ def timed_run(N, spp, t_end=2.0):
             "t_drift": r["t_unit_drift_max"]}
 
 
+#: today's solver: Radau5 on the numpy model, Jacobian at the predicted mid-step state every
+#: second step (the RunConfig defaults before the compiled stepper)
+REFERENCE = dict(stepper="reference", jacobian="midpoint", refresh_every=2)
+#: the compiled stepper as runs use it (RunConfig's defaults)
+COMPILED = dict(stepper="compiled")
+#: the speed-up the compiled stepper must reach at equal accuracy (issue 19, item 4)
+SPEEDUP_TARGET = 10.0
+#: "equal accuracy": the compiled stepper's time error within this factor of the reference's
+#: (they differ by the Newton tolerance's share, far below the discretisation error)
+EQUAL_ACCURACY = 1.05
+
+
+def stepper_run(N, spp, t_end, options):
+    """The time-stepper alone (no run around it) from the exact whirl at resolution N for t_end:
+    CPU s of the integration per unit time, and the time errors of the radius and of nu against
+    that whirl.  The stepper is built as ``runs.run`` builds it (``compiled.make_stepper`` with
+    the run's weights), ``options`` the RunConfig fields that choose it."""
+    from fullmodel import compiled, timestep
+    own = runs.own_scales(N)
+    rho_ex, nu_ex = runs.exact_whirling(N, DF, own)
+    lam, vx, vy = runs.linear_modes(N, own.Fc, own.omega)
+    modes = (runs.model.straight_state(N, own.Fc), None, None, lam, vx, vy, None)
+    u, Om, F = whirling.whirling_state(N, rho_ex, runs.DRAG_C, own.Fc, own.omega, modes)
+    ut = Om * (whirling.rotation_matrix(N) @ u)
+    cfg = runs.RunConfig(N=N, steps_per_period=spp, **options)
+    h = 2 * math.pi / own.omega / spp
+    res, jac = runs._problem(F, 0.0, cfg.c, N, None)
+    st = compiled.make_stepper(cfg.stepper, N, F, 0.0, cfg.c, None, res, jac, h,
+                               newton_tol=cfg.newton_tol, weights=runs._weights(N, None),
+                               jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
+    tip = np.array([N, 2 * N + 1])           # r_x(1), r_y(1) in the state layout
+    ts, X = [], []
+
+    def observe(t, uu, _ut):
+        ts.append(t)
+        X.append(uu[tip])
+
+    n_steps = int(math.ceil(t_end / h))
+    t0 = time.process_time()
+    timestep.integrate(st, u, ut, 0.0, n_steps, observe=observe)
+    cpu = time.process_time() - t0
+    hist = readout.amplitude_history(np.array(ts), np.array(X), own.omega, periods=8)
+    sv = readout.settled_values(hist)
+    return {"N": N, "spp": spp, "kind": type(st).__name__,
+            "err_rho": abs(sv["semi_major"] / rho_ex - 1), "err_nu": abs(sv["nu"] / nu_ex - 1),
+            "cpu_per_time": cpu / (n_steps * h), "us_per_step": 1e6 * cpu / n_steps,
+            "newton_per_step": st.stats.newton_iterations / st.stats.steps,
+            "factorisations_per_step": st.stats.factorisations / st.stats.steps}
+
+
+def stepper_comparison(Ns, spp, t_end):
+    """(table lines, summary rows, pairs): today's solver against the compiled one, same run."""
+    pairs = [(stepper_run(N, spp, t_end, REFERENCE), stepper_run(N, spp, t_end, COMPILED))
+             for N in Ns]
+    lines = ["## 2b. The time-stepper against today's solver (same run, same start)", "",
+             f"Each stepper alone (no run around it) from the exact whirl, {t_end:g} time units "
+             f"at {spp} steps per period.  Reference: timestep.Radau5 on the numpy model, "
+             "Jacobian at the predicted mid-step state every second step, dense LU (today's "
+             "solver).  Compiled: timestep.CompiledRadau5 (C residual, Jacobian and Newton "
+             "iteration, Schur complement on t, the runs' default policy).  Equal accuracy: "
+             f"compiled time error within {EQUAL_ACCURACY:g}x the reference's.", "",
+             "| N | stepper | time err radius | time err nu | CPU s per unit time | us/step | "
+             "Newton it./step | factorisations/step | speed-up |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    summary = []
+    for ref, new in pairs:
+        speedup = ref["cpu_per_time"] / new["cpu_per_time"]
+        for r, sp in ((ref, ""), (new, f"{speedup:.1f}x")):
+            lines.append(f"| {r['N']} | {r['kind']} | {r['err_rho']:.2e} | {r['err_nu']:.2e} | "
+                         f"{r['cpu_per_time']:.3f} | {r['us_per_step']:.0f} | "
+                         f"{r['newton_per_step']:.2f} | {r['factorisations_per_step']:.2f} | "
+                         f"{sp} |")
+        equal = (new["err_rho"] <= EQUAL_ACCURACY * ref["err_rho"]
+                 and new["err_nu"] <= EQUAL_ACCURACY * ref["err_nu"])
+        summary.append(_row(
+            f"full model's time-stepper at N = {ref['N']}, {spp} steps/period: CPU per unit "
+            "time, compiled against today's solver (same run; errors against the exact whirl)",
+            f"{speedup:.1f}x ({ref['cpu_per_time']:.3f} -> {new['cpu_per_time']:.3f} CPU s; "
+            f"radius error {ref['err_rho']:.2e} -> {new['err_rho']:.2e})",
+            f">= {SPEEDUP_TARGET:g}x at equal accuracy", speedup >= SPEEDUP_TARGET and equal))
+    lines += ["", "(CPU times are process times on a shared machine: the ratio is the claim, "
+              "each time is good to about 20%)", ""]
+    return lines, summary, pairs
+
+
 def throughput(n_workers, n_runs, repeats):
     """Runs per second of a sweep of small runs on a fresh LocalCluster (startup excluded); the
     best of ``repeats`` sweeps, since other processes share the machine."""
@@ -97,16 +188,17 @@ def _throughput_once(n_workers, n_runs):
 
 
 def main():
-    Ns_space, settings, t_end, (workers, n_runs, repeats) = config.sizes(
+    Ns_space, settings, t_end, (workers, n_runs, repeats), Ns_stepper = config.sizes(
         ((12, 14, 16, 20, 24, 28),
          ((12, 12), (12, 16), (12, 24), (16, 12), (16, 16), (16, 24), (16, 32), (20, 24), (20, 32)),
-         2.0, ((1, 2), 12, 2)),
-        ((12, 14), ((12, 24),), 0.5, ((1,), 2, 1)))
+         2.0, ((1, 2), 12, 2), (16, 24)),
+        ((12, 14), ((12, 24),), 0.5, ((1,), 2, 1), (12,)))
     lines = ["# Full model in time (fullmodel.timestep / runs / sweep)", "",
              f"Circular whirling at dF = {DF} above the model's own threshold at each N, G = 0, "
              "drag c = 1/2.  Scheme: Radau IIA, 3 stages, "
              "order 5, fixed step, simplified Newton with the Jacobian taken at the predicted "
-             "mid-step state each step.  CPU times are process times on this (shared) machine.",
+             "mid-step state every second step; the runs' stepper (compiled, section 2b).  CPU "
+             "times are process times on this (shared) machine.",
              ""]
     t0 = time.perf_counter()
     sp = space_table(Ns_space)
@@ -135,6 +227,8 @@ def main():
               for a, b in zip(n16, n16[1:])]
     lines += ["", "Observed order in time (N = 16, radius): " +
               ", ".join(f"{o:.2f}" for o in orders), ""]
+    st_lines, st_summary, _ = stepper_comparison(Ns_stepper, 24, t_end)
+    lines += st_lines
     ok = [r for r in rows if r["err_time_rho"] + space_err.get(r["N"], 1) < TOL_4_DIGITS]
     best = min(ok, key=lambda r: r["cpu_per_time"]) if ok else None
     lines += ["## 3. Four digits of the whirling radius at dF = 0.1", ""]
@@ -161,6 +255,7 @@ def main():
               "|---|" + "---|" * sum(r["spp"] == 24 for r in rows),
               "| drift | " + " | ".join(f"{r['t_drift']:.1e}" for r in rows if r["spp"] == 24)
               + " |", ""]
+    summary += st_summary
     tp = [(k,) + throughput(k, n_runs, repeats) for k in workers]
     lines += ["## 4. Sweep throughput (LocalCluster, small runs: dF ~ 1, N = 12, 8 steps/period, t = 1)",
               "", f"| workers | runs/s | wall s for {n_runs} runs (best of {repeats}) |", "|---|---|---|"]

@@ -250,25 +250,26 @@ class Problem:
                      Factor(_Factor(ctypes.pointer(self._gstruct)), [None, None,
                             np.empty(w * w, complex), np.empty(w, np.int32)], True))
         F0, F1 = reuse
-        sigma1 = complex(sigma1)
-        info = self.lib.fm_factors(ctypes.byref(self._gstruct), P.ctypes.data, Ep.ctypes.data,
-                                   self.Qa.ctypes.data, self.Qb.ctypes.data, self.Da.ctypes.data,
-                                   float(sigma0), sigma1.real, sigma1.imag,
-                                   F0.arrays[2].ctypes.data, F0.arrays[3].ctypes.data,
-                                   F1.arrays[2].ctypes.data, F1.arrays[3].ctypes.data,
-                                   *_getrf())
+        if F0.arrays[0] is not P or F0.arrays[1] is not Ep or F0.call is None:
+            # addresses converted once per (P, Ep, factor arrays): a refresh of the stepper
+            # reuses all of them and pays only the C call
+            addr = (P.ctypes.data, Ep.ctypes.data, self.Qa.ctypes.data, self.Qb.ctypes.data)
+            for F in (F0, F1):
+                F.arrays[0], F.arrays[1] = P, Ep
+                st = F.struct
+                st.P, st.Ep, st.Qa, st.Qb = addr
+                st.LU, st.piv = F.arrays[2].ctypes.data, F.arrays[3].ctypes.data
+            F0.call = (ctypes.byref(self._gstruct),) + addr + (self.Da.ctypes.data,)
+            F0.call_tail = (F0.struct.LU, F0.struct.piv, F1.struct.LU, F1.struct.piv) + _getrf()
+        sigma0, sigma1 = float(sigma0), complex(sigma1)
+        info = self.lib.fm_factors(*F0.call, sigma0, sigma1.real, sigma1.imag, *F0.call_tail)
         if info < 0:
             raise MemoryError("fm_factors: out of memory")
         if info > 0:
             raise SingularFactor("the Schur complement of J + sigma E is singular "
                                  f"(sigma = {(sigma0, sigma1)[info - 1]:.6g})")
-        for F, sig in ((F0, complex(sigma0)), (F1, sigma1)):
-            F.arrays[0], F.arrays[1] = P, Ep
-            st = F.struct
-            st.P, st.Ep, st.Qa, st.Qb = (P.ctypes.data, Ep.ctypes.data, self.Qa.ctypes.data,
-                                         self.Qb.ctypes.data)
-            st.sigma_re, st.sigma_im = sig.real, sig.imag
-            st.LU, st.piv = F.arrays[2].ctypes.data, F.arrays[3].ctypes.data
+        F0.struct.sigma_re, F0.struct.sigma_im = sigma0, 0.0
+        F1.struct.sigma_re, F1.struct.sigma_im = sigma1.real, sigma1.imag
         return F0, F1
 
     def solve(self, F, b):
@@ -295,8 +296,8 @@ class Problem:
         a = self._args
         f = self.lib.fm_radau_iteration
         args = (self.n, self.m, a[0], a[1], u.ctypes.data, Z.ctypes.data, h, self.force,
-                self.G, self.c, *coefficients, ctypes.byref(F0.struct),
-                ctypes.byref(F1.struct), wt.ctypes.data, out.ctypes.data, a[2], a[3])
+                self.G, self.c, *coefficients, F0.ref, F1.ref, wt.ctypes.data,
+                out.ctypes.data, a[2], a[3])
         return lambda: f(*args) != 0
 
 
@@ -362,6 +363,8 @@ class Factor:
 
     def __init__(self, struct, arrays, is_complex):
         self.struct, self.arrays, self.complex = struct, arrays, is_complex
+        self.call = self.call_tail = None
+        self.ref = ctypes.byref(struct)
 
 
 #: the time-steppers a run can use (``runs.RunConfig.stepper``)

@@ -32,16 +32,18 @@ static void residual_full(int n, const double *D, const double *f, const double 
 {
     const double *r = f, *t = f + 3 * n, *Fi = f + 6 * n, *M = f + 9 * n;
     int N = n - 1;
-    for (int k = 0; k < NF; k++) {
-        const double *x = f + k * n;
-        double *o = out + k * n;
-        for (int i = 0; i < n; i++) {
-            const double *Di = D + i * n;
-            double s = 0.0;
-            for (int j = 0; j < n; j++)
-                s += Di[j] * x[j];
-            o[i] = s;
+    /* D applied to all twelve components at once: twelve independent sums per node, where one
+     * sum per component would be a chain of dependent additions (no reassociation allowed) */
+    for (int i = 0; i < n; i++) {
+        const double *Di = D + i * n;
+        double acc[NF] = {0.0};
+        for (int j = 0; j < n; j++) {
+            double d = Di[j];
+            for (int k = 0; k < NF; k++)
+                acc[k] += d * f[k * n + j];
         }
+        for (int k = 0; k < NF; k++)
+            out[k * n + i] = acc[k];
     }
     for (int j = 0; j < n; j++) {
         double w0 = ft[j] - G * r[j + 2 * n], w1 = ft[j + n], w2 = ft[j + 2 * n];
@@ -437,6 +439,24 @@ typedef struct {
 } fm_factor;
 
 #define DEFINE_SCHUR_SOLVE(NAME, T, SIGMA)                                                    \
+/* x[a] = Q y[a] for the k (<= 3) components of a group: k independent sums per node */       \
+static void NAME##_apply(int n, int k, const double *Q, const T *y, T *x)                     \
+{                                                                                             \
+    for (int i = 0; i < n; i++) {                                                             \
+        const double *Qi = Q + i * n;                                                         \
+        T acc0 = 0, acc1 = 0, acc2 = 0;                                                       \
+        for (int j = 0; j < n; j++) {                                                         \
+            double q = Qi[j];                                                                 \
+            acc0 += q * y[j];                                                                 \
+            if (k > 1) acc1 += q * y[n + j];                                                  \
+            if (k > 2) acc2 += q * y[2 * n + j];                                              \
+        }                                                                                     \
+        x[i] = acc0;                                                                          \
+        if (k > 1) x[n + i] = acc1;                                                           \
+        if (k > 2) x[2 * n + i] = acc2;                                                       \
+    }                                                                                         \
+}                                                                                             \
+                                                                                              \
 /* x_1 = A_11^{-1} y_1 by substitution (y, x laid out r, t, F, M; x's t part untouched) */     \
 static void NAME##_sub(const fm_factor *F, const T *yr, const T *yF, const T *yM, T *xr,      \
                        T *xF, T *xM, T *v)                                                    \
@@ -444,12 +464,7 @@ static void NAME##_sub(const fm_factor *F, const T *yr, const T *yF, const T *yM
     const fm_groups *g = F->g;                                                                \
     int n = g->n;                                                                             \
     T sigma = SIGMA;                                                                          \
-    for (int a = 0; a < g->kr; a++)                                                           \
-        for (int i = 0; i < n; i++) {                                                         \
-            T acc = 0;                                                                        \
-            for (int j = 0; j < n; j++) acc += F->Qa[i * n + j] * yr[a * n + j];              \
-            xr[a * n + i] = acc;                                                              \
-        }                                                                                     \
+    NAME##_apply(n, g->kr, F->Qa, yr, xr);                                                    \
     for (int a = 0; a < g->kF; a++)                                                           \
         for (int j = 0; j < n; j++) {                                                         \
             T acc = yF[a * n + j];                                                            \
@@ -460,12 +475,7 @@ static void NAME##_sub(const fm_factor *F, const T *yr, const T *yF, const T *yM
             }                                                                                 \
             v[a * n + j] = acc;                                                               \
         }                                                                                     \
-    for (int a = 0; a < g->kF; a++)                                                           \
-        for (int i = 0; i < n; i++) {                                                         \
-            T acc = 0;                                                                        \
-            for (int j = 0; j < n; j++) acc += F->Qb[i * n + j] * v[a * n + j];               \
-            xF[a * n + i] = acc;                                                              \
-        }                                                                                     \
+    NAME##_apply(n, g->kF, F->Qb, v, xF);                                                     \
     for (int a = 0; a < g->kM; a++)                                                           \
         for (int j = 0; j < n; j++) {                                                         \
             T acc = yM[a * n + j];                                                            \
@@ -473,12 +483,7 @@ static void NAME##_sub(const fm_factor *F, const T *yr, const T *yF, const T *yM
                 acc -= PW(F->P, g->cM[a], g->cF[b], j, n) * xF[b * n + j];                    \
             v[a * n + j] = acc;                                                               \
         }                                                                                     \
-    for (int a = 0; a < g->kM; a++)                                                           \
-        for (int i = 0; i < n; i++) {                                                         \
-            T acc = 0;                                                                        \
-            for (int j = 0; j < n; j++) acc += F->Qb[i * n + j] * v[a * n + j];               \
-            xM[a * n + i] = acc;                                                              \
-        }                                                                                     \
+    NAME##_apply(n, g->kM, F->Qb, v, xM);                                                     \
 }                                                                                             \
                                                                                               \
 /* x = (J + sigma E)^{-1} b; work: 2 m entries of T */                                         \
@@ -503,15 +508,18 @@ static void NAME(const fm_factor *F, const T *b, T *x, T *work)                 
         int p = F->piv[i];                                                                    \
         if (p != i) { T tmp = xt[i]; xt[i] = xt[p]; xt[p] = tmp; }                            \
     }                                                                                         \
-    for (int i = 0; i < s; i++) {                                                             \
-        T acc = xt[i];                                                                        \
-        for (int j = 0; j < i; j++) acc -= LU[i + (size_t)j * s] * xt[j];                     \
-        xt[i] = acc;                                                                          \
+    /* L then U, column by column: LU is column-major, so each update is a contiguous,     \
+     * independent (vectorisable) loop rather than a chain of dependent additions */          \
+    for (int j = 0; j < s; j++) {                                                             \
+        const T *Lj = LU + (size_t)j * s;                                                     \
+        T xj = xt[j];                                                                         \
+        for (int i = j + 1; i < s; i++) xt[i] -= Lj[i] * xj;                                  \
     }                                                                                         \
-    for (int i = s - 1; i >= 0; i--) {                                                        \
-        T acc = xt[i];                                                                        \
-        for (int j = i + 1; j < s; j++) acc -= LU[i + (size_t)j * s] * xt[j];                 \
-        xt[i] = acc / LU[i + (size_t)i * s];                                                  \
+    for (int j = s - 1; j >= 0; j--) {                                                        \
+        const T *Uj = LU + (size_t)j * s;                                                     \
+        T xj = xt[j] / Uj[j];                                                                 \
+        xt[j] = xj;                                                                           \
+        for (int i = 0; i < j; i++) xt[i] -= Uj[i] * xj;                                      \
     }                                                                                         \
     /* y_1 = b_1 - A_12 x_t (A_12 = P_rt, P_Ft, P_Mt: pointwise) */                            \
     for (int a = 0; a < kr; a++)                                                              \

@@ -266,6 +266,9 @@ class CompiledRadau5(Radau5):
         super().__post_init__()
         self._J = self._E = self._pair = None
         self._out = np.empty(2)
+        m = self.problem.m
+        self._buffers = (np.empty(m), np.empty((3, m)), np.empty(m))
+        self._call_key = self._call = None
         self._coef = tuple(a.ctypes.data for a in _C_COEFFICIENTS)
 
     def _factor(self, u, ut, h):
@@ -292,29 +295,35 @@ class CompiledRadau5(Radau5):
 
     def _newton(self, u, h, Z):
         """:meth:`Radau5._newton` (same iteration and stopping rules) with the compiled loop."""
-        P = self.problem
-        u = np.ascontiguousarray(u, float)
-        Z = np.array(Z, float, order="C")
-        w = np.ascontiguousarray(self._wt(u), float)
         F0, F1 = self._lu
         if F0 is None:
             return Z, (AINV @ Z) / h, False, float("inf")
-        out = self._out
+        # the iteration's arrays are the stepper's own buffers, so the C call's arguments are
+        # converted once per (h, factors), not per step
+        ub, Zb, wb = self._buffers
+        ub[:] = u
+        Zb[:] = Z
+        wb[:] = self._wt(u)
+        key = (h, id(F0), id(F1))
+        if self._call_key != key:
+            self._call = self.problem.iteration_call(ub, Zb, h, F0, F1, wb, self._coef,
+                                                     self._out)
+            self._call_key = key
+        u, Z, iterate, out = ub, Zb, self._call, self._out
         prev = None
         theta_prev = None
         rate = 0.0
-        iterate = P.iteration_call(u, Z, h, F0, F1, w, self._coef, out)
         for it in range(self.max_iter):
             ok = iterate()
             self.stats.residual_evaluations += 3
             if not ok:
-                return Z, (AINV @ Z) / h, False, float("inf")
+                return Z.copy(), (AINV @ Z) / h, False, float("inf")
             self.stats.newton_iterations += 1
             nrm, amax = float(out[0]), float(out[1])
             if not math.isfinite(nrm):
-                return Z, (AINV @ Z) / h, False, float("inf")
+                return Z.copy(), (AINV @ Z) / h, False, float("inf")
             if nrm <= 1e-3 * self.newton_tol:
-                return Z, (AINV @ Z) / h, True, rate
+                return Z.copy(), (AINV @ Z) / h, True, rate
             if prev is not None:
                 theta = nrm / prev if prev > 0 else 0.0
                 rate = math.sqrt(theta * theta_prev) if theta_prev is not None else theta
@@ -322,12 +331,12 @@ class CompiledRadau5(Radau5):
                 if rate >= 1.0:
                     floor = 1e3 * np.finfo(float).eps * max(1.0, float(np.max(np.abs(u))))
                     if amax <= floor:
-                        return Z, (AINV @ Z) / h, True, rate
-                    return Z, (AINV @ Z) / h, False, rate
+                        return Z.copy(), (AINV @ Z) / h, True, rate
+                    return Z.copy(), (AINV @ Z) / h, False, rate
                 if rate / (1 - rate) * nrm <= self.newton_tol:
-                    return Z, (AINV @ Z) / h, True, rate
+                    return Z.copy(), (AINV @ Z) / h, True, rate
             prev = nrm
-        return Z, (AINV @ Z) / h, False, rate
+        return Z.copy(), (AINV @ Z) / h, False, rate
 
 
 def compiled_stepper(problem, h: float, **options) -> CompiledRadau5:
