@@ -306,38 +306,46 @@ typedef struct {
     int external;
 } sf_record;
 
-static int record_push(sf_record *rec, double t, const double *y)
+/* The append inlined in the step loop, the growth out of line: a call per accepted step made the
+ * single-run copy of the loop measurably slower than the batch's (bench/kernel.py, overhead). */
+static __attribute__((noinline)) int record_grow(sf_record *rec);
+static inline int record_push(sf_record *rec, double t, const double *y)
 {
-    if (rec->n == rec->cap) {
-        long cap = rec->cap ? 2 * rec->cap : 256;
-        double *nt, *ny;
-        if (rec->external) {
-            nt = malloc(sizeof(double) * cap);
-            ny = malloc(sizeof(double) * N * cap);
-            if (!nt || !ny) {
-                free(nt);
-                free(ny);
-                return 0;
-            }
-            memcpy(nt, rec->t, sizeof(double) * rec->n);
-            memcpy(ny, rec->y, sizeof(double) * N * rec->n);
-            rec->external = 0;
-        } else {
-            nt = realloc(rec->t, sizeof(double) * cap);
-            if (!nt)
-                return 0;
-            rec->t = nt;
-            ny = realloc(rec->y, sizeof(double) * N * cap);
-            if (!ny)
-                return 0;
-        }
-        rec->t = nt;
-        rec->y = ny;
-        rec->cap = cap;
-    }
+    if (rec->n == rec->cap && !record_grow(rec))
+        return 0;
     rec->t[rec->n] = t;
     memcpy(rec->y + rec->n * N, y, sizeof(double) * N);
     rec->n++;
+    return 1;
+}
+
+static int record_grow(sf_record *rec)
+{
+    long cap = rec->cap ? 2 * rec->cap : 256;
+    double *nt, *ny;
+    if (rec->external) {
+        nt = malloc(sizeof(double) * cap);
+        ny = malloc(sizeof(double) * N * cap);
+        if (!nt || !ny) {
+            free(nt);
+            free(ny);
+            return 0;
+        }
+        memcpy(nt, rec->t, sizeof(double) * rec->n);
+        memcpy(ny, rec->y, sizeof(double) * N * rec->n);
+        rec->external = 0;
+    } else {
+        nt = realloc(rec->t, sizeof(double) * cap);
+        if (!nt)
+            return 0;
+        rec->t = nt;
+        ny = realloc(rec->y, sizeof(double) * N * cap);
+        if (!ny)
+            return 0;
+    }
+    rec->t = nt;
+    rec->y = ny;
+    rec->cap = cap;
     return 1;
 }
 
@@ -664,8 +672,11 @@ int sf_integrate(const double *p, double t0, const double *y0, double t_end, dou
 {
     long counts[SF_NCNT], ne = 0;
     memcpy(out, y0, sizeof(double) * N);
-    int st = dop853(p, t0, out, t_end, rtol, atol, opts, t_eval, n_eval, y_eval, &ne, rec,
-                    out + N, counts);
+    /* without t_eval, a copy with the dense output compiled out, as the batch's is */
+    int st = n_eval > 0 ? dop853(p, t0, out, t_end, rtol, atol, opts, t_eval, n_eval, y_eval, &ne,
+                                 rec, out + N, counts)
+                        : dop853(p, t0, out, t_end, rtol, atol, opts, NULL, 0, NULL, NULL, rec,
+                                 out + N, counts);
     for (int k = 0; k < SF_NCNT; k++)
         out[N + 1 + k] = (double)counts[k];
     out[N + 1 + SF_NCNT] = (double)ne;
