@@ -73,6 +73,8 @@ TARGET_IVP, TARGET_JIT, TARGET_NS, TARGET_THROUGHPUT = 200, 10, 20.0, 50_000
 #: minus within a one-thread batch) and its speed-up over solve_ivp at equal error, both at
 #: these tolerances
 TARGET_OVERHEAD_US, TARGET_IVP_SINGLE, SINGLE_TOLS = 1.0, 300, (1e-6, 1e-9)
+#: the overhead's timing: repetitions, single calls (and C-loop runs) per repetition, batch rows
+OVERHEAD_REPS, OVERHEAD_CALLS, OVERHEAD_BATCH = (1, 2, 4) if SMOKE else (16, 200, 1000)
 
 #: the flags of the kernel before issue 15 (FMA contraction on, SLP vectorisation off, the host's
 #: tuning), kept here to measure what the arithmetic contract costs
@@ -115,6 +117,44 @@ def best_time_calls(fn, args, repeats, inner):
         cpu.append((time.process_time() - c0) / inner)
     wall.sort()
     return min(cpu), wall[0], wall[len(wall) // 2], r
+
+
+def overhead_times(kern, p):
+    """Per tolerance, CPU times per trajectory (one per repetition) of the single call
+    ``kern.integrate``, of the same runs in the extension's C loop (``repeat``; empty on the
+    ctypes path) and within a one-thread batch: each repetition times the three in turn, so that
+    they share the machine's conditions."""
+    f = kern.integrate
+    loop = f.__self__.repeat if kern.single_call_path == "extension" else None
+    Yb = np.tile(Y0, (OVERHEAD_BATCH, 1))
+    out = {}
+    for tol in TOLS:
+        rtol, atol = tol, 1e-2 * tol
+        t = {"single": [], "c_loop": [], "batch": []}
+        for _ in range(OVERHEAD_REPS):
+            c0 = time.process_time()
+            for _ in range(OVERHEAD_CALLS):
+                f(Y0, T_END, p, rtol, atol)
+            t["single"].append((time.process_time() - c0) / OVERHEAD_CALLS)
+            if loop is not None:
+                c0 = time.process_time()
+                loop(OVERHEAD_CALLS, Y0, T_END, p, rtol, atol)
+                t["c_loop"].append((time.process_time() - c0) / OVERHEAD_CALLS)
+            c0 = time.process_time()
+            kern.integrate_batch(Yb, p, T_END, rtol, atol, threads=1)
+            t["batch"].append((time.process_time() - c0) / OVERHEAD_BATCH)
+        out[tol] = t
+    return out
+
+
+def halves(o):
+    """How much the overhead (best single minus best batch) from the first half of the
+    repetitions differs from that of the second half (0 with one repetition)."""
+    h = len(o["single"]) // 2
+    if h == 0:
+        return 0.0
+    first = min(o["single"][:h]) - min(o["batch"][:h])
+    return abs(first - (min(o["single"][h:]) - min(o["batch"][h:])))
 
 
 def numpy_rhs(p):
@@ -230,7 +270,7 @@ def main():
         return float(np.max(np.abs(np.asarray(y) - R)) / scale)
 
     from scipy.integrate import solve_ivp
-    same_paths, c_loop = {}, {}
+    same_paths = {}
     f_np = numpy_rhs(p)
     t0 = time.perf_counter()
     ode = jitcode_problem(p)
@@ -239,9 +279,6 @@ def main():
     rows = {}
     Yrep = np.tile(Y0, (NBATCH, 1))
     kern_ctypes = Kernel("full", equation=eq, single_call="ctypes")
-    # the C loop of the library's single-run entry (no Python between the calls), extension only
-    binding = getattr(kern.integrate, "__self__", None) if kern.single_call_path == "extension" \
-        else None
     for tol in TOLS:
         rtol, atol = tol, 1e-2 * tol
         # kernel: one Python call per trajectory, called as a caller's loop calls it (no lambda
@@ -254,10 +291,6 @@ def main():
         rows[("kernel, ctypes path", tol)] = (err_of(tc.y_final), c, b, m, tc.nfev)
         same_paths[tol] = all(np.array_equal(getattr(tr, f), getattr(tc, f))
                               for f in ("t", "y", "y_final")) and tr.nfev == tc.nfev
-        if binding is not None:
-            c, b, m, _ = best_time(lambda: binding.repeat(INNER[0], Y0, T_END, p, rtol, atol),
-                                   REPEATS[0])
-            c_loop[tol] = c / INNER[0]
         # kernel: per trajectory inside one single-thread batch call
         c, b, m, bt = best_time(lambda: kern.integrate_batch(Yrep, p, T_END, rtol, atol,
                                                              threads=1), REPEATS[1])
@@ -299,6 +332,7 @@ def main():
               NTR * bl.threads / c)
 
     builds = build_rows(eq, p, err_of)
+    over = overhead_times(kern, p)
     load = os.getloadavg()
 
     # ratios
@@ -351,27 +385,29 @@ def main():
     w(f"Single-call path: **{kern.single_call_path}**"
       + ("" if kern.single_call_path == "extension" else
          " (the extension could not be built here: see the note on stderr)")
-      + ". Overhead = CPU time per trajectory of the single call minus that within the batch "
-      "(same build, this run). Split into the library's single-run code (its `sf_integrate`, "
-      "which also keeps the step record, called in a C loop with no Python between: "
-      "`C loop - batch`) and the Python call itself (`single - C loop`). Single and ctypes "
-      "calls give the same t, y, y_final and evaluation count: \"same bits\".")
+      + ". Overhead = CPU time per trajectory of the single call minus that within a "
+      "one-thread batch (same build). Timed apart from the table above: each of "
+      f"{OVERHEAD_REPS} repetitions times {OVERHEAD_CALLS} single calls, the same runs in a C "
+      f"loop and a batch of {OVERHEAD_BATCH} rows in turn, so that all share the machine's "
+      "conditions; best CPU time of each. The overhead splits into the library's single-run "
+      "code (its `sf_integrate`, which also keeps the step record, called in a C loop with no "
+      "Python between: `C loop - batch`) and the Python call itself (`single - C loop`). "
+      "\"halves differ by\": the overhead from the first half of the repetitions against the "
+      "second, the evidence for its digits. \"same bits\": the single call and the ctypes path "
+      "give the same t, y, y_final and evaluation count. The ctypes path's time is the table's "
+      "above.")
     w("")
-    w("| tol | single call | ctypes path | batch | overhead | of which library code "
-      "| of which the call | same bits |")
-    w("|---|---|---|---|---|---|---|---|")
+    w("| tol | single call | ctypes path | batch | overhead | halves differ by "
+      "| of which library code | of which the call | same bits |")
+    w("|---|---|---|---|---|---|---|---|---|")
     for tol in TOLS:
-        s1, s2, bt = (rows[(mm, tol)][1] for mm in ("kernel", "kernel, ctypes path",
-                                                     "kernel batch"))
-        cl = c_loop.get(tol)
-        lib = "n/a" if cl is None else f"{(cl - bt) * 1e6:.1f} us"
-        call = "n/a" if cl is None else f"{(s1 - cl) * 1e6:.1f} us"
-        w(f"| {tol:.0e} | {s1 * 1e6:.1f} us | {s2 * 1e6:.1f} us | {bt * 1e6:.1f} us | "
-          f"{(s1 - bt) * 1e6:.1f} us | {lib} | {call} | "
-          f"{'yes' if same_paths[tol] else 'NO'} |")
-    w("")
-    w("Times to 0.1 us: the run-to-run spread of these CPU-time differences on this shared "
-      "machine is about 0.1-0.3 us (between runs of this benchmark).")
+        o = over[tol]
+        s1, bt, cl = min(o["single"]), min(o["batch"]), o["c_loop"] and min(o["c_loop"])
+        lib = "n/a" if not cl else f"{(cl - bt) * 1e6:.1f} us"
+        call = "n/a" if not cl else f"{(s1 - cl) * 1e6:.1f} us"
+        w(f"| {tol:.0e} | {s1 * 1e6:.1f} us | {rows[('kernel, ctypes path', tol)][1] * 1e6:.1f} "
+          f"us | {bt * 1e6:.1f} us | {(s1 - bt) * 1e6:.1f} us | {halves(o) * 1e6:.1f} us | {lib} "
+          f"| {call} | {'yes' if same_paths[tol] else 'NO'} |")
     w("")
     w("## Speed-up of the kernel per trajectory (CPU time; wall time in brackets)")
     w("")
@@ -442,12 +478,12 @@ def main():
     text = "\n".join(lines) + "\n"
 
     config.write("kernel", text, summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err,
-                                              kern.single_call_path))
+                                              kern.single_call_path, over))
     print(text)
     return 0
 
 
-def summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err, path):
+def summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err, path, overhead):
     """The kernel's summary (bench/report.py format): the issue-4 and issue-19 targets, and the
     builds."""
     row = report.row
@@ -460,7 +496,7 @@ def summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err, path):
 
     tols = " / ".join(short(t) for t in TOLS)
     stols = [t for t in SINGLE_TOLS if t in TOLS]
-    over = [rows[("kernel", t)][1] - rows[("kernel batch", t)][1] for t in stols]
+    over = [min(overhead[t]["single"]) - min(overhead[t]["batch"]) for t in stols]
     out.append(row(f"kernel single call ({path}): overhead over the batch per trajectory, CPU "
                    f"time, tol {' / '.join(short(t) for t in stols)}",
                    " / ".join(f"{o * 1e6:.1f} us" for o in over), f"< {TARGET_OVERHEAD_US:g} us",

@@ -299,3 +299,15 @@ def test_extension_cached_by_content(tmp_path):
         build.EXTENSION_SOURCE.read_text()
     mtime = a.stat().st_mtime_ns
     assert build.build_extension(tmp_path) == a and a.stat().st_mtime_ns == mtime
+
+
+def test_repeat_runs_the_same_run(pair):
+    """The benchmark's C loop (Binding.repeat) runs the single call's run: its final status, and
+    it refuses what the fast path declines."""
+    ext, _, p = pair
+    loop = ext.integrate.__self__.repeat
+    assert loop(3, Y0, 200.0, p, 1e-9, 1e-11) == ext.integrate(Y0, 200.0, p, 1e-9, 1e-11).status
+    with pytest.raises(ValueError, match="declines"):
+        loop(1, Y0, 1.0, p, 0.0, 1e-11)
+    with pytest.raises(TypeError):
+        loop(-1, Y0, 1.0, p, 1e-9, 1e-11)
