@@ -88,6 +88,11 @@ SPEEDUP_TARGET = 10.0
 EQUAL_ACCURACY = 1.05
 
 
+def _g2(x):
+    """x to two significant digits, without exponent for the sizes printed here."""
+    return f"{float(f'{x:.2g}'):g}"
+
+
 def stepper_run(N, spp, t_end, options):
     """The time-stepper alone (no run around it) from the exact whirl at resolution N for t_end:
     CPU s of the integration per unit time, and the time errors of the radius and of nu against
@@ -143,21 +148,27 @@ def stepper_comparison(Ns, spp, t_end):
     summary = []
     for ref, new in pairs:
         speedup = ref["cpu_per_time"] / new["cpu_per_time"]
-        for r, sp in ((ref, ""), (new, f"{speedup:.1f}x")):
-            lines.append(f"| {r['N']} | {r['kind']} | {r['err_rho']:.2e} | {r['err_nu']:.2e} | "
-                         f"{r['cpu_per_time']:.3f} | {r['us_per_step']:.0f} | "
+        ratio = (new["err_rho"] / ref["err_rho"], new["err_nu"] / ref["err_nu"])
+        for r, sp, q in ((ref, "", ("", "")), (new, f"{_g2(speedup)}x",
+                                                tuple(f" (x{x:.2f})" for x in ratio))):
+            lines.append(f"| {r['N']} | {r['kind']} | {r['err_rho']:.1e}{q[0]} | "
+                         f"{r['err_nu']:.1e}{q[1]} | "
+                         f"{_g2(r['cpu_per_time'])} | {_g2(r['us_per_step'])} | "
                          f"{r['newton_per_step']:.2f} | {r['factorisations_per_step']:.2f} | "
                          f"{sp} |")
-        equal = (new["err_rho"] <= EQUAL_ACCURACY * ref["err_rho"]
-                 and new["err_nu"] <= EQUAL_ACCURACY * ref["err_nu"])
+        equal = max(ratio) <= EQUAL_ACCURACY
         summary.append(_row(
             f"full model's time-stepper at N = {ref['N']}, {spp} steps/period: CPU per unit "
             "time, compiled against today's solver (same run; errors against the exact whirl)",
-            f"{speedup:.1f}x ({ref['cpu_per_time']:.3f} -> {new['cpu_per_time']:.3f} CPU s; "
-            f"radius error {ref['err_rho']:.2e} -> {new['err_rho']:.2e})",
+            f"{_g2(speedup)}x ({_g2(ref['cpu_per_time'])} -> {_g2(new['cpu_per_time'])} CPU s; "
+            f"time errors of radius and nu x{ratio[0]:.2f}, x{ratio[1]:.2f})",
             f">= {SPEEDUP_TARGET:g}x at equal accuracy", speedup >= SPEEDUP_TARGET and equal))
-    lines += ["", "(CPU times are process times on a shared machine: the ratio is the claim, "
-              "each time is good to about 20%)", ""]
+    lines += ["", "(CPU times are process times on a shared machine, good to about 20% (repeated "
+              "runs): two significant digits.  The errors are the time errors of the settled "
+              "radius and nu (Aitken), two digits; (x r): the compiled stepper's error over the "
+              "reference's, the same readout of two trajectories that differ by the Newton "
+              "tolerance only, so the ratio's digits are right to its last place.  Newton "
+              "iterations and factorisations per step are counts.)", ""]
     return lines, summary, pairs
 
 
