@@ -326,18 +326,20 @@ def build_extension(lib_dir=None, timeout=None) -> Path:
     target = lib_dir / f"{key}-single_call.so"
     if target.exists():
         return target
-    lib_dir.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=lib_dir, prefix=".build-") as tmp:
-        src = Path(tmp) / "single_call.c"
-        src.write_text(source)
-        out = Path(tmp) / "single_call.so"
-        try:
+    try:
+        lib_dir.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryDirectory(dir=lib_dir, prefix=".build-") as tmp:
+            src = Path(tmp) / "single_call.c"
+            src.write_text(source)
+            out = Path(tmp) / "single_call.so"
             _run_compiler(compile_command(cmd, flags, src, out),
                           COMPILE_TIMEOUT if timeout is None else float(timeout), tmp)
-        except BuildError as exc:
-            raise ExtensionUnavailable(str(exc)) from None
-        if not out.exists():
-            raise ExtensionUnavailable(f"{cmd[0]} exited 0 but wrote no extension")
-        os.replace(src, target.with_suffix(".c"))
-        os.replace(out, target)
+            if not out.exists():
+                raise ExtensionUnavailable(f"{cmd[0]} exited 0 but wrote no extension")
+            os.replace(src, target.with_suffix(".c"))
+            os.replace(out, target)
+    except BuildError as exc:
+        raise ExtensionUnavailable(str(exc)) from None
+    except OSError as exc:     # e.g. a read-only cache folder: ctypes still works
+        raise ExtensionUnavailable(f"cannot write {lib_dir}: {exc.strerror or exc}") from None
     return target

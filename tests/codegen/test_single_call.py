@@ -311,3 +311,12 @@ def test_repeat_runs_the_same_run(pair):
         loop(1, Y0, 1.0, p, 0.0, 1e-11)
     with pytest.raises(TypeError):
         loop(-1, Y0, 1.0, p, 1e-9, 1e-11)
+
+
+def test_compiler_failure_is_unavailable(tmp_path, monkeypatch):
+    """A compiler that fails makes the extension unavailable (one line), not the kernel."""
+    monkeypatch.setattr(build, "EXTENSION_CFLAGS", build.EXTENSION_CFLAGS + ("-DPy_ssize_t=@",))
+    with pytest.raises(build.ExtensionUnavailable, match="failed") as exc:
+        build.build_extension(tmp_path)
+    assert "\n" not in str(exc.value)
+    assert not list(tmp_path.glob("*.so"))
