@@ -19,7 +19,7 @@ Public API (the fast batched residual for other full-model solvers)
 ``Problem(N, force, G, c, idx=None)``  the DAE at one (force, G, c), optionally restricted to the
                                        state indices ``idx`` (the planar problem: the others 0)
 ``Problem.residual(u, ut)``            R(u, u_t), as ``model.residual`` (restricted to idx)
-``Problem.residuals(U, Ut)``           R at each row of U, Ut (shape (k, m)): a batch in one call
+``Problem.residuals(U, Ut)``           R at each row of U, Ut (shape (k, m)): a batch, one C call
 ``Problem.jacobians(u, ut)``           (dR/du, dR/du_t) dense, as ``model.jacobians``
 ``make_stepper(kind, ...)``            the time-stepper of a run: "compiled" (default of
                                        ``runs.RunConfig``) or "reference" (``timestep.Radau5``
@@ -107,10 +107,15 @@ def library() -> ctypes.CDLL:
         finally:
             if os.path.exists(tmp):
                 os.unlink(tmp)
-    lib = ctypes.CDLL(str(path))
+    try:
+        lib = ctypes.CDLL(str(path))
+    except OSError as exc:
+        raise Unavailable(f"the compiled library cannot be loaded ({exc})") from None
     vp, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
     lib.fm_residual.argtypes = [I, I, vp, vp, vp, vp, D, D, D, vp, vp]
     lib.fm_residual.restype = None
+    lib.fm_residuals.argtypes = [I, I, I, vp, vp, vp, vp, D, D, D, vp, vp]
+    lib.fm_residuals.restype = None
     lib.fm_jacobians.argtypes = [I, vp, vp, vp, D, D, D, vp, vp]
     lib.fm_jacobians.restype = None
     lib.fm_radau_rhs.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, vp, vp, vp]
@@ -152,7 +157,8 @@ class Problem:
     """The collocated DAE R(u, u_t; force, G, c) = 0 at resolution N, compiled (module docstring).
 
     With ``idx`` the problem restricted to those state indices (``runs.planar_restriction``):
-    the other components are held at zero and their rows dropped.
+    the other components are held at zero and their rows dropped.  A Problem owns scratch
+    buffers: use one per thread.
     """
 
     def __init__(self, N, force, G, c, idx=None):
@@ -192,14 +198,15 @@ class Problem:
         return self.residuals(u[None, :], ut[None, :])[0]
 
     def residuals(self, U, Ut):
-        """R at each row of U, Ut (shape (k, m) or (m,)): k residuals in one call per row."""
+        """R at each row of U, Ut (shape (k, m), or (m,) for one state), in one C call."""
         U, Ut = _real(U, self.m, "u"), _real(Ut, self.m, "ut")
+        if U.shape != Ut.shape:
+            raise ValueError(f"u and ut differ in shape ({U.shape} and {Ut.shape})")
         U2, Ut2 = U.reshape(-1, self.m), Ut.reshape(-1, self.m)
         out = np.empty_like(U2)
-        for k in range(U2.shape[0]):
-            self.lib.fm_residual(self.n, self.m, self.idx.ctypes.data, self.D.ctypes.data,
-                                 U2[k].ctypes.data, Ut2[k].ctypes.data, self.force, self.G,
-                                 self.c, out[k].ctypes.data, self._work.ctypes.data)
+        self.lib.fm_residuals(U2.shape[0], self.n, self.m, self.idx.ctypes.data,
+                              self.D.ctypes.data, U2.ctypes.data, Ut2.ctypes.data, self.force,
+                              self.G, self.c, out.ctypes.data, self._work.ctypes.data)
         return out.reshape(U.shape)
 
     def jacobians(self, u, ut):

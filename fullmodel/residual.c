@@ -85,6 +85,15 @@ void fm_residual(int n, int m, const long *idx, const double *D, const double *u
         out[p] = R[idx[p]];
 }
 
+/* R at k states: rows U[i], Ut[i] (each m long) into out[i] (fm_residual for each). */
+void fm_residuals(int k, int n, int m, const long *idx, const double *D, const double *U,
+                  const double *Ut, double force, double G, double c, double *out, double *work)
+{
+    for (int i = 0; i < k; i++)
+        fm_residual(n, m, idx, D, U + (size_t)i * m, Ut + (size_t)i * m, force, G, c,
+                    out + (size_t)i * m, work);
+}
+
 /* Dense dR/du (J) and dR/du_t (E) of the full state, row-major (12 n) x (12 n). */
 void fm_jacobians(int n, const double *D, const double *f, const double *ft, double force,
                   double G, double c, double *J, double *E)

@@ -20,6 +20,12 @@ g, one complex pair a +- ib), into one real system (J + g/h E) and one complex s
 they are taken at the predicted mid-step state every ``refresh_every`` steps (policy
 "midpoint"), or kept until Newton converges slowly (policy "lazy"); a failed step is retried
 with fresh Jacobians, then in halves.
+
+Two implementations of the same scheme and policies: :class:`Radau5` on any residual and dense
+Jacobians (numpy, dense LU: the reference), and :class:`CompiledRadau5` on the collocated full
+model compiled to C (``fullmodel.compiled``), whose Newton iteration is one C call and whose
+two systems are solved through their Schur complement on the tangent t (an LU of a quarter of
+the state's size), the runs' default.  They agree to the Newton tolerance (tests).
 """
 from __future__ import annotations
 
