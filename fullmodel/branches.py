@@ -352,8 +352,8 @@ def orbit_branch(kind, dF, G_max, N=24, n_t=16, c=0.5, ds=None, ds_max=None, max
             ds = min(ds * 1.4, ds_max)
         elif its >= 6:
             ds /= 2
-    return {"branch": kind, "dF": dF, "force": o.force, "N": N, "n_t": n_t, "points": pts,
-            "special": special, "stopped": why}
+    return {"branch": kind, "dF": dF, "force": o.force, "N": N, "n_t": n_t, "c": c,
+            "omega": threshold_G0(N, c)[1], "points": pts, "special": special, "stopped": why}
 
 
 # ------------------------------------------------------------------------ tasks and switches

@@ -105,6 +105,8 @@ def orbit_data(r: dict) -> dict:
                                 for m, e in zip(f["multipliers"], f["exponent_errors"])],
                 "leading_nontrivial_real_part": _entry(complex(f["leading"]).real,
                                                        max(f["margin"], 1e-12)),
+                "unresolved": [{"re": f"{complex(m).real:.3g}", "im": f"{complex(m).imag:.3g}"}
+                               for m in f.get("unresolved", [])] or None,
                 "stability": f["stability"]}
     res = r["resolution"]
     return {
@@ -280,8 +282,8 @@ def _switch_json(sv):
 def branch_summary(br):
     """A branch's record without its per-point exponent lists (what ``continue`` prints)."""
     if br["branch"] == "steady":
-        pts = [{"G": p["G"], "tip_x": p["tip_x"], "lambda_in": complex(p["lambda_in"]),
-                "lambda_out": complex(p["lambda_out"]), "stability": p["stability"]}
+        # records hold complex numbers as [re, im] (runs.jsonable)
+        pts = [{k: p[k] for k in ("G", "tip_x", "lambda_in", "lambda_out", "stability")}
                for p in br["points"]]
         return {"points": pts, "hopf": br["hopf"]}
     keep = ("G", "Omega", "semi_major", "semi_minor", "eccentricity", "angle_deg", "max_abs_x",

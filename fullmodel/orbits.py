@@ -300,6 +300,7 @@ class Floquet:
     multipliers: np.ndarray
     trivial: np.ndarray
     names: list
+    unresolved: list = field(default_factory=list)
 
     @property
     def leading(self) -> complex:

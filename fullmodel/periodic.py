@@ -178,11 +178,22 @@ def verdict(fl, err):
     return "neutral within error"
 
 
+#: an exponent farther than this (relative to 1 + |mu|) from every exponent of the check is the
+#: discretisation's, not the orbit's (a Hill truncation artefact): reported apart, not judged on
+UNRESOLVED = 1e-3
+
+
 def _floquet_pair(o, oc, k):
-    """Floquet of an orbit and of its check, each exponent's error the distance to the check's."""
+    """Floquet of an orbit and of its check, each exponent's error the distance to the check's;
+    exponents without a counterpart at the check (:data:`UNRESOLVED`) are set apart."""
     fl, flc = orbits.floquet(o, k=k), orbits.floquet(oc, k=k)
     err = np.array([float(np.min(np.abs(flc.exponents - mu))) if flc.exponents.size
                     else float("inf") for mu in fl.exponents])
+    ok = fl.trivial | (err <= UNRESOLVED * (1 + np.abs(fl.exponents)))
+    dropped = [complex(m) for m in fl.exponents[~ok]]
+    fl = orbits.Floquet(fl.exponents[ok], fl.multipliers[ok], fl.trivial[ok],
+                        [n for n, keep in zip(fl.names, ok) if keep], unresolved=dropped)
+    err = err[ok]
     free = ~fl.trivial
     margin = float(err[free].max()) if free.any() else 0.0
     return fl, err, margin
@@ -192,6 +203,7 @@ def _floquet_json(fl, err, margin):
     return {"exponents": [complex(m) for m in fl.exponents], "exponent_errors": err.tolist(),
             "multipliers": [complex(m) for m in fl.multipliers], "trivial": fl.names,
             "leading": complex(fl.leading), "margin": margin,
+            "unresolved": fl.unresolved,
             "stability": verdict(fl, max(margin, 1e-9))}
 
 

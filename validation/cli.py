@@ -4,6 +4,7 @@
                                                           # pipeline's prediction
     python -m validation sweep --dF 0.05,0.1 --G 0,3 --check-resolution --map-data FILE
     python -m validation convert-map FILE                 # map data of schema 2 -> current
+    python -m validation refine-map [--map-data FILE]     # open points resolved by Newton
 
 Built on the project's command-line kit (:mod:`clikit`): bad input one line
 ``validation: error: ...``, exit 2, nothing written; a computation that fails one line, exit 1;
@@ -117,6 +118,67 @@ def _convert(parser):
                           for x in changes))
         return Report(data={"file": str(path), "schema": new["schema"], "changes": changes},
                       text=text)
+    return handler
+
+
+from . import cli_orbit  # noqa: E402,F401  (registers orbit and diagram)
+
+
+def _progress(text):
+    import sys
+    print(f"validation: {text}", file=sys.stderr, flush=True)
+
+
+def _existing_dir(text):
+    import argparse
+    from pathlib import Path
+    if not str(text).strip() or not Path(text).is_dir():
+        raise argparse.ArgumentTypeError(f"not a folder: {text!r}")
+    return Path(text)
+
+
+@APP.subcommand("refine-map", "resolve the validity map's undetermined and failed points by "
+                "Newton's method (a run's final state refined, or continuation of a neighbour's "
+                "state), in place")
+def _refine_map(parser):
+    from fullmodel.commands import MAP_DATA
+    parser.add_argument("--map-data", type=clikit.readable_file, default=str(MAP_DATA),
+                        metavar="FILE", help="map data file to resolve, rewritten in place "
+                        "(default figures/fullmodel_validity.json, the committed map)")
+    parser.add_argument("--records", type=_existing_dir, default=None, metavar="DIR",
+                        help="sweep records folder (python -m validation sweep --out-dir): a "
+                             "point whose record has its run's final state is refined from it")
+    parser.add_argument("--redo", action="store_true",
+                        help="resolve again the points that already have a refined state")
+
+    def handler(args):
+        from pathlib import Path
+
+        from fullmodel import sweep as fs
+        from fullmodel import validity as fv
+
+        from . import refine
+        path = Path(clikit.check_out_file(str(args.map_data), "--map-data"))
+        try:
+            doc = json.loads(path.read_text())
+        except ValueError as exc:
+            raise UsageError(f"{path}: not JSON ({exc})") from None
+        if doc.get("schema") != fv.MAP_SCHEMA or not isinstance(doc.get("runs"), list):
+            raise UsageError(f"{path}: not validity map data of schema {fv.MAP_SCHEMA} (an older "
+                             "schema: python -m validation convert-map FILE)")
+        records = fs.load_records(args.records) if args.records is not None else ()
+        new, done = refine.refine_map(doc, records, redo=args.redo,
+                                      progress=_progress)
+        lines = [f"{path}: {len(done)} open point(s) resolved"]
+        lines += [f"  dF = {dF:g}, G = {G:g}: {state}" for dF, G, state in done]
+        if done:
+            clikit.write_atomic(path, (json.dumps(new, indent=1, sort_keys=True)
+                                       + "\n").encode())
+        else:
+            lines.append("  nothing to resolve: file unchanged")
+        return Report(data={"file": str(path), "resolved": [
+            {"dF": dF, "G": G, "state": state} for dF, G, state in done]},
+            text="\n".join(lines))
     return handler
 
 
