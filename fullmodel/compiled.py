@@ -122,7 +122,7 @@ def library() -> ctypes.CDLL:
     lib.fm_radau_rhs.restype = I
     lib.fm_pointwise.argtypes = [I, vp, vp, D, D, D, vp, vp]
     lib.fm_pointwise.restype = None
-    lib.fm_factors.argtypes = [vp, vp, vp, vp, vp, vp, D, D, D, vp, vp, vp, vp, vp, vp]
+    lib.fm_factors.argtypes = [vp, vp, vp, vp, vp, vp, D, D, D, vp, vp, vp, vp, vp, vp, vp]
     lib.fm_factors.restype = I
     lib.fm_schur_solve.argtypes = [vp, I, vp, vp, vp]
     lib.fm_schur_solve.restype = None
@@ -332,16 +332,18 @@ def _pointwise_times(Pb, Y):
 
 
 def _getrf():
-    """Addresses of LAPACK's dgetrf and zgetrf as scipy exports them (scipy.linalg.cython_lapack
-    capsules): the library calls the BLAS scipy ships instead of linking one itself."""
+    """Addresses of LAPACK's dgetrf, zgetrf and BLAS's dgemm as scipy exports them
+    (scipy.linalg.cython_lapack / cython_blas capsules): the library calls the BLAS scipy ships
+    instead of linking one itself."""
     if "getrf" not in _LIB:
+        import scipy.linalg.cython_blas as cb
         import scipy.linalg.cython_lapack as cl
         api = ctypes.pythonapi
         api.PyCapsule_GetName.restype = ctypes.c_char_p
         api.PyCapsule_GetName.argtypes = [ctypes.py_object]
         api.PyCapsule_GetPointer.restype = ctypes.c_void_p
         api.PyCapsule_GetPointer.argtypes = [ctypes.py_object, ctypes.c_char_p]
-        caps = [cl.__pyx_capi__[name] for name in ("dgetrf", "zgetrf")]
+        caps = [cl.__pyx_capi__["dgetrf"], cl.__pyx_capi__["zgetrf"], cb.__pyx_capi__["dgemm"]]
         _LIB["getrf"] = tuple(api.PyCapsule_GetPointer(c, api.PyCapsule_GetName(c)) for c in caps)
     return _LIB["getrf"]
 

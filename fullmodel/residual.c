@@ -289,11 +289,27 @@ typedef struct {
     const int *cr, *ct, *cF, *cM;
 } fm_groups;
 
+/* BLAS dgemm (Fortran calling convention), handed in like getrf (fullmodel/compiled.py) */
+typedef void (*dgemm_fn)(char *ta, char *tb, int *m, int *n, int *k, double *alpha,
+                         const double *a, int *lda, const double *b, int *ldb, double *beta,
+                         double *c, int *ldc);
+
+/* Y[a] = Q T[a] for the k component blocks (n x s each, row-major) of T: in column-major terms
+ * Y[a]^T = T[a]^T Q^T, one dgemm per block (the bulk of fm_schur's work) */
+static void apply_q(int n, int s, int k, const double *Q, const double *T, double *Y,
+                    dgemm_fn dgemm)
+{
+    double one = 1.0, zero = 0.0;
+    for (int a = 0; a < k; a++)
+        dgemm("N", "N", &s, &n, &n, &one, T + (size_t)a * n * s, &s, Q, &n, &zero,
+              Y + (size_t)a * n * s, &s);
+}
+
 /* S0, S1 (s x s row-major, s = kt n) with S = S0 + sigma S1 the Schur complement on t of
  * J + sigma E (sigma enters only through A_Fr = P_Fr + sigma E_Fr, so S is affine in sigma).
  * Returns 0 if out of memory. */
 int fm_schur(const fm_groups *g, const double *P, const double *Ep, const double *Qa,
-             const double *Qb, const double *Da, double *S0, double *S1)
+             const double *Qb, const double *Da, double *S0, double *S1, dgemm_fn dgemm)
 {
     int n = g->n, kr = g->kr, kt = g->kt, kF = g->kF, kM = g->kM, s = kt * n;
     double *Yr = malloc(sizeof(double) * (size_t)kr * n * s);
@@ -330,19 +346,7 @@ int fm_schur(const fm_groups *g, const double *P, const double *Ep, const double
                             Ti[col] -= coef * Yb[col];
                 }
             }
-        /* Y_F = Qb T */
-        for (int a = 0; a < kF; a++)
-            for (int i = 0; i < n; i++) {
-                double *Yi = YF + ((size_t)(a * n + i)) * s;
-                for (int col = 0; col < s; col++)
-                    Yi[col] = 0.0;
-                for (int k = 0; k < n; k++) {
-                    double qik = Qb[i * n + k];
-                    const double *Tk = T + ((size_t)(a * n + k)) * s;
-                    for (int col = 0; col < s; col++)
-                        Yi[col] += qik * Tk[col];
-                }
-            }
+        apply_q(n, s, kF, Qb, T, YF, dgemm);          /* Y_F = Qb T */
         /* T = [P_Mt] - P_MF Y_F;  Y_M = Qb T */
         for (int a = 0; a < kM; a++)
             for (int i = 0; i < n; i++) {
@@ -360,18 +364,7 @@ int fm_schur(const fm_groups *g, const double *P, const double *Ep, const double
                             Ti[col] -= coef * Yb[col];
                 }
             }
-        for (int a = 0; a < kM; a++)
-            for (int i = 0; i < n; i++) {
-                double *Yi = YM + ((size_t)(a * n + i)) * s;
-                for (int col = 0; col < s; col++)
-                    Yi[col] = 0.0;
-                for (int k = 0; k < n; k++) {
-                    double qik = Qb[i * n + k];
-                    const double *Tk = T + ((size_t)(a * n + k)) * s;
-                    for (int col = 0; col < s; col++)
-                        Yi[col] += qik * Tk[col];
-                }
-            }
+        apply_q(n, s, kM, Qb, T, YM, dgemm);          /* Y_M = Qb T */
         /* S = [Da + P_tt] - P_tM Y_M */
         for (int a = 0; a < kt; a++)
             for (int i = 0; i < n; i++) {
@@ -403,18 +396,19 @@ typedef void (*getrf_fn)(int *m, int *n, void *a, int *lda, int *ipiv, int *info
 
 /* The factors of J + sigma0 E (real) and J + sigma1 E (complex) for the Radau IIA step: the
  * Schur complements S = S0 + sigma S1 (fm_schur) LU-factorised by LAPACK's dgetrf / zgetrf
- * into LU0 (s x s doubles), LU1 (s x s complex), both column-major, with 0-based pivots piv0,
+ * (dgemm for fm_schur's products) into LU0 (s x s doubles), LU1 (s x s complex), both
+ * column-major, with 0-based pivots piv0,
  * piv1.  Returns 0 on success, -1 if out of memory, 1 or 2 if the real or the complex S is
  * singular (or getrf refused its arguments). */
 int fm_factors(const fm_groups *g, const double *P, const double *Ep, const double *Qa,
                const double *Qb, const double *Da, double sigma0, double sigma1_re,
                double sigma1_im, double *LU0, int *piv0, double complex *LU1, int *piv1,
-               getrf_fn dgetrf, getrf_fn zgetrf)
+               getrf_fn dgetrf, getrf_fn zgetrf, dgemm_fn dgemm)
 {
     int s = g->kt * g->n;
     double *S0 = malloc(sizeof(double) * (size_t)s * s);
     double *S1 = malloc(sizeof(double) * (size_t)s * s);
-    if (!S0 || !S1 || !fm_schur(g, P, Ep, Qa, Qb, Da, S0, S1)) {
+    if (!S0 || !S1 || !fm_schur(g, P, Ep, Qa, Qb, Da, S0, S1, dgemm)) {
         free(S0); free(S1);
         return -1;
     }
