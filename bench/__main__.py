@@ -63,6 +63,7 @@ MODULES = [
     "stress",
     "fullmodel",
     "fullmodel_time",
+    "fullmodel_orbits",
     "oscillatory",
 ]
 
