@@ -129,6 +129,9 @@ def library() -> ctypes.CDLL:
     lib.fm_radau_iteration.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, vp, vp,
                                        vp, vp, vp, vp, vp, vp]
     lib.fm_radau_iteration.restype = I
+    lib.fm_radau_newton.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, D, I, D,
+                                    vp, vp, vp]
+    lib.fm_radau_newton.restype = I
     _LIB["lib"] = lib
     return lib
 
@@ -297,6 +300,11 @@ class Problem:
         a residual is not finite."""
         return self.iteration_call(u, Z, h, F0, F1, wt, coefficients, out)()
 
+    def newton_call(self, u, Z, h, F0, F1, wt, coefficients, tol, max_iter):
+        """A :class:`NewtonCall`: the Newton iteration of one step (the rules of
+        ``timestep.Radau5._newton``) on these arrays, in one C call."""
+        return NewtonCall(self, u, Z, h, F0, F1, wt, coefficients, tol, max_iter)
+
     def iteration_call(self, u, Z, h, F0, F1, wt, coefficients, out):
         """:meth:`radau_iteration` bound to its arrays: a function of no arguments for the
         iterations of one step (the arrays' addresses converted once, not per iteration)."""
@@ -346,6 +354,30 @@ def _getrf():
         caps = [cl.__pyx_capi__["dgetrf"], cl.__pyx_capi__["zgetrf"], cb.__pyx_capi__["dgemm"]]
         _LIB["getrf"] = tuple(api.PyCapsule_GetPointer(c, api.PyCapsule_GetName(c)) for c in caps)
     return _LIB["getrf"]
+
+
+class NewtonCall:
+    """The whole simplified Newton iteration of a Radau IIA step in one C call
+    (residual.c, fm_radau_newton), bound to the stepper's arrays (:meth:`Problem.newton_call`):
+    ``call(floor)`` iterates Z in place and returns (converged, residual sweeps, iterations,
+    rate); ``floor`` is the round-off level of the increments at which a stalled rate counts as
+    converged."""
+
+    def __init__(self, problem, u, Z, h, F0, F1, wt, coefficients, tol, max_iter):
+        a = problem._args
+        self._coef = (ctypes.c_void_p * 6)(*coefficients)
+        self._out = np.empty(3)
+        self._f = problem.lib.fm_radau_newton
+        self._head = (problem.n, problem.m, a[0], a[1], u.ctypes.data, Z.ctypes.data, h,
+                      problem.force, problem.G, problem.c, self._coef, F0.ref, F1.ref,
+                      wt.ctypes.data, float(tol), int(max_iter))
+        self._tail = (self._out.ctypes.data, a[2], a[3])
+        self._keep = (u, Z, wt, F0, F1)
+
+    def __call__(self, floor):
+        ok = self._f(*self._head, floor, *self._tail)
+        o = self._out
+        return bool(ok), int(o[0]), int(o[1]), float(o[2])
 
 
 class SingularFactor(ArithmeticError):

@@ -584,3 +584,57 @@ int fm_radau_iteration(int n, int m, const long *idx, const double *D, const dou
     fm_radau_update(m, Z, w0, w1, t0, t1_re, t1_im, wt, out);
     return 1;
 }
+
+/* The simplified Newton iteration of one Radau IIA step (fullmodel/timestep.py,
+ * CompiledRadau5._newton; the rules of Radau5._newton): iterate fm_radau_iteration from Z until
+ * the scaled increment is below 1e-3 tol, or the smoothed contraction rate
+ * theta = sqrt(theta_k theta_{k-1}) (theta_k = |dZ_k| / |dZ_{k-1}|) gives an estimated
+ * remaining error theta / (1 - theta) |dZ_k| below tol; fail when theta reaches 1 (unless the
+ * increment is at the round-off floor), a residual or an increment is not finite, or max_iter
+ * iterations are used.  out = (residual sweeps, iterations, rate).  Returns 1 if converged. */
+int fm_radau_newton(int n, int m, const long *idx, const double *D, const double *u,
+                    double *Z, double h, double force, double G, double c,
+                    const double *const *coef, const fm_factor *F0, const fm_factor *F1,
+                    const double *wt, double tol, int max_iter, double floor, double *out,
+                    double *Rst, double *work)
+{
+    double prev = -1.0, theta_prev = -1.0, rate = 0.0, nm[2];
+    int sweeps = 0, iters = 0, ok = 0;
+    for (int it = 0; it < max_iter; it++) {
+        sweeps++;
+        if (!fm_radau_iteration(n, m, idx, D, u, Z, h, force, G, c, coef[0], coef[1], coef[2],
+                                coef[3], coef[4], coef[5], F0, F1, wt, nm, Rst, work)) {
+            rate = INFINITY;
+            break;
+        }
+        iters++;
+        double nrm = nm[0], amax = nm[1];
+        if (!isfinite(nrm)) {
+            rate = INFINITY;
+            break;
+        }
+        if (nrm <= 1e-3 * tol) {
+            ok = 1;
+            break;
+        }
+        if (prev >= 0.0) {
+            double theta = prev > 0.0 ? nrm / prev : 0.0;
+            rate = theta_prev >= 0.0 ? sqrt(theta * theta_prev) : theta;
+            theta_prev = theta;
+            if (rate >= 1.0) {
+                /* stalled at round-off (a tolerance below what doubles resolve): done */
+                ok = amax <= floor;
+                break;
+            }
+            if (rate / (1.0 - rate) * nrm <= tol) {
+                ok = 1;
+                break;
+            }
+        }
+        prev = nrm;
+    }
+    out[0] = sweeps;
+    out[1] = iters;
+    out[2] = rate;
+    return ok;
+}

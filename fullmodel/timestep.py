@@ -257,21 +257,20 @@ class CompiledRadau5(Radau5):
     """:class:`Radau5` with its inner loop compiled: the same scheme, step logic and policies.
 
     ``problem`` is a ``fullmodel.compiled.Problem``; ``residual``/``jacobians`` are its methods.
-    Per Newton iteration one C call forms the three stage residuals and their eigenbasis
-    transform (the right-hand sides of the real and the complex system), LAPACK's getrs solves
-    both with the LU factors of (J + g/h E) and (J + (a + ib)/h E), and a second C call
-    back-transforms, updates Z and returns the scaled norm: the same arithmetic as
-    :meth:`Radau5._newton` up to the order of rounding.  Default policy "lazy": with a fixed step
-    the factors stay valid until the contraction rate exceeds ``refresh_rate``, so a Jacobian
-    and its two factorisations are paid only when the state has moved enough to slow Newton.
+    A Newton iteration forms the three stage residuals and their eigenbasis transform (the
+    right-hand sides of the real and the complex system), solves (J + g/h E) and
+    (J + (a + ib)/h E) through their Schur complements on t (``compiled.Problem.factor_pair``),
+    back-transforms and updates Z: the arithmetic of :meth:`Radau5._newton` up to the order of
+    rounding, and the whole iteration with its stopping rules is one C call.  The policies are
+    Radau5's ("midpoint", the runs' default: at N = 16 and
+    24 steps per period "lazy" took 8.2 Newton iterations per step and restarted one step in
+    five, as the drag's Jacobian turns with the velocity).
     """
     problem: object = None
-    jacobian: str = "lazy"
 
     def __post_init__(self):
         super().__post_init__()
         self._J = self._E = self._pair = None
-        self._out = np.empty(2)
         m = self.problem.m
         self._buffers = (np.empty(m), np.empty((3, m)), np.empty(m))
         self._call_key = self._call = None
@@ -300,7 +299,8 @@ class CompiledRadau5(Radau5):
         self.stats.factorisations += 1
 
     def _newton(self, u, h, Z):
-        """:meth:`Radau5._newton` (same iteration and stopping rules) with the compiled loop."""
+        """:meth:`Radau5._newton`: the same iteration and stopping rules, in one C call
+        (``compiled.NewtonCall``)."""
         F0, F1 = self._lu
         if F0 is None:
             return Z, (AINV @ Z) / h, False, float("inf")
@@ -310,39 +310,17 @@ class CompiledRadau5(Radau5):
         ub[:] = u
         Zb[:] = Z
         wb[:] = self._wt(u)
-        key = (h, id(F0), id(F1))
+        key = (h, F0, F1)
         if self._call_key != key:
-            self._call = self.problem.iteration_call(ub, Zb, h, F0, F1, wb, self._coef,
-                                                     self._out)
+            self._call = self.problem.newton_call(ub, Zb, h, F0, F1, wb, self._coef,
+                                                  self.newton_tol, self.max_iter)
             self._call_key = key
-        u, Z, iterate, out = ub, Zb, self._call, self._out
-        prev = None
-        theta_prev = None
-        rate = 0.0
-        for it in range(self.max_iter):
-            ok = iterate()
-            self.stats.residual_evaluations += 3
-            if not ok:
-                return Z.copy(), (AINV @ Z) / h, False, float("inf")
-            self.stats.newton_iterations += 1
-            nrm, amax = float(out[0]), float(out[1])
-            if not math.isfinite(nrm):
-                return Z.copy(), (AINV @ Z) / h, False, float("inf")
-            if nrm <= 1e-3 * self.newton_tol:
-                return Z.copy(), (AINV @ Z) / h, True, rate
-            if prev is not None:
-                theta = nrm / prev if prev > 0 else 0.0
-                rate = math.sqrt(theta * theta_prev) if theta_prev is not None else theta
-                theta_prev = theta
-                if rate >= 1.0:
-                    floor = 1e3 * np.finfo(float).eps * max(1.0, float(np.max(np.abs(u))))
-                    if amax <= floor:
-                        return Z.copy(), (AINV @ Z) / h, True, rate
-                    return Z.copy(), (AINV @ Z) / h, False, rate
-                if rate / (1 - rate) * nrm <= self.newton_tol:
-                    return Z.copy(), (AINV @ Z) / h, True, rate
-            prev = nrm
-        return Z.copy(), (AINV @ Z) / h, False, rate
+        # stalled at round-off (a tolerance below what doubles can resolve) counts as converged
+        floor = 1e3 * np.finfo(float).eps * max(1.0, float(np.max(np.abs(ub))))
+        ok, sweeps, iterations, rate = self._call(floor)
+        self.stats.residual_evaluations += 3 * sweeps
+        self.stats.newton_iterations += iterations
+        return Zb.copy(), (AINV @ Zb) / h, ok, rate
 
 
 def compiled_stepper(problem, h: float, **options) -> CompiledRadau5:

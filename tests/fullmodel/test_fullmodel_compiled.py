@@ -178,19 +178,20 @@ def test_compiled_stepper_follows_the_reference(policy):
     assert new.stats.rejected == ref.stats.rejected
 
 
-def test_compiled_stepper_planar():
-    """The planar (xz) restriction: the compiled stepper on idx follows the reference on it."""
-    N, n_steps, tol = 12, 30, 1e-10
+def test_compiled_stepper_planar_in_shear():
+    """The planar (xz) restriction in shear (G = 2: the start is no steady state, so the flow
+    bends the filament): the compiled stepper on idx follows the reference on it."""
+    N, n_steps, tol, G = 12, 30, 1e-10, 2.0
     own, u, ut = _whirl_start(N)
     idx = runs.planar_restriction(N)
     u, ut = u[idx], ut[idx]
     force = own.Fc + 0.1
     h = 2 * math.pi / own.omega / 24
-    res, jac = runs._problem(force, 0.0, 0.5, N, idx)
+    res, jac = runs._problem(force, G, 0.5, N, idx)
     w = runs._weights(N, idx)
     opts = dict(newton_tol=tol, weights=w, jacobian="midpoint", refresh_every=2)
-    ref = compiled.make_stepper("reference", N, force, 0.0, 0.5, idx, res, jac, h, **opts)
-    new = compiled.make_stepper("compiled", N, force, 0.0, 0.5, idx, res, jac, h, **opts)
+    ref = compiled.make_stepper("reference", N, force, G, 0.5, idx, res, jac, h, **opts)
+    new = compiled.make_stepper("compiled", N, force, G, 0.5, idx, res, jac, h, **opts)
     _, ur, _ = timestep.integrate(ref, u, ut, 0.0, n_steps)
     _, uc, _ = timestep.integrate(new, u, ut, 0.0, n_steps)
     assert np.max(np.abs(uc - ur) / w(ur)) <= 2 * n_steps * tol
