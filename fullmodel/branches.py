@@ -40,6 +40,10 @@ __all__ = ["orbit_branch", "steady_branch", "hopf_G", "crossing_G", "compute_bra
            "switch_values"]
 
 BRANCHES = ("steady", "elliptical", "longitudinal", "transverse")
+#: the modules a branch's computation runs (its records are keyed on their sources only, so that
+#: work elsewhere in the package, e.g. on the time stepper, leaves computed branches valid)
+MODULES = ("beating", "branches", "collocation", "model", "normalform", "orbits", "periodic",
+           "readout", "series", "setup", "stability", "steady", "whirling")
 END_FRACTION = 0.03
 FLAT = 0.03
 

@@ -240,12 +240,12 @@ def continue_options(parser):
 def continue_request(args, out_dir):
     """Run (or reuse) the branches of parsed :func:`continue_options`; {name: branch dict}."""
     from . import sweep as sw
-    from .branches import compute_branch
+    from .branches import MODULES, compute_branch
     params = [{"branch": b, "dF": args.dF, "G": args.G_max, "N": args.N, "n_t": args.n_t,
                "c": args.drag} for b in args.branches]
     try:
         summary = sw.sweep(params, out_dir, scheduler=args.scheduler, n_workers=args.workers,
-                           compute=compute_branch)
+                           compute=compute_branch, code=sw.code_hash(MODULES))
     except sw.SweepError as exc:
         raise UsageError(str(exc)) from None
     recs = sw.load_records(out_dir, summary["code_hash"])

@@ -30,7 +30,7 @@ import math
 import numpy as np
 
 from . import model, orbits
-from .normalform import critical_modes
+from .normalform import critical_modes, rotate_quarter
 from .stability import threshold_G0
 from .steady import ConvergenceError, steady_state
 from .whirling import whirling_state
@@ -101,10 +101,9 @@ def seed(kind, dF, N, n_t, c, own=None):
 
 def _transverse_guess(orbit, G):
     """The planar beating turned into the yz plane, plus the steady deflection at G."""
-    from .runs import quarter_turn
     base = model.straight_state(orbit.N, orbit.force)
     us = steady_state(orbit.N, orbit.force, G, orbit.c)
-    U = np.array([base + quarter_turn(u - base) + (us - base) for u in orbit.U])
+    U = np.array([base + rotate_quarter(u - base) + (us - base) for u in orbit.U])
     return U
 
 

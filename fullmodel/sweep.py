@@ -43,10 +43,13 @@ DEFAULT_OUT = PACKAGE_DIR.parent / "generated" / "cache" / "fullmodel"
 
 # ------------------------------------------------------------------------------ keys and records
 
-def code_hash() -> str:
-    """sha256 of the fullmodel package's source files (names and contents, sorted by name)."""
+def code_hash(modules=None) -> str:
+    """sha256 of the fullmodel package's source files (names and contents, sorted by name);
+    ``modules``: only these (names without .py)."""
     h = hashlib.sha256()
-    for p in sorted(PACKAGE_DIR.glob("*.py")):
+    files = sorted(PACKAGE_DIR.glob("*.py")) if modules is None else \
+        sorted(PACKAGE_DIR / f"{m}.py" for m in modules)
+    for p in files:
         h.update(p.name.encode())
         h.update(b"\0")
         h.update(p.read_bytes())
@@ -541,8 +544,12 @@ def _neighbour(point: dict, settled: list):
 
 def sweep(params_list: list, out_dir=None, *, scheduler: str | None = None, client=None,
           n_workers: int = 2, compute=None, on_result=None, stream=None,
-          connect_timeout: float = 10.0, continue_failed: bool = False) -> dict:
+          connect_timeout: float = 10.0, continue_failed: bool = False,
+          code: str | None = None) -> dict:
     """Run every parameter point not yet recorded in out_dir; return a summary dict.
+
+    ``code``: the code hash the records are keyed on (default :func:`code_hash`, every source
+    file of the package; a computation that depends on fewer modules passes theirs).
 
     ``client`` (an existing distributed.Client) wins over ``scheduler`` (an address), which wins
     over a new in-process LocalCluster of ``n_workers``.  Every worker gets the
@@ -561,7 +568,7 @@ def sweep(params_list: list, out_dir=None, *, scheduler: str | None = None, clie
     from distributed import Client, as_completed
 
     out = Path(out_dir) if out_dir is not None else DEFAULT_OUT
-    code = code_hash()
+    code = code_hash() if code is None else code
 
     def recorded(p):
         return (out / record_name(p, code)).exists() or (out / failed_name(p, code)).exists()

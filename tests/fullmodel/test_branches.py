@@ -70,6 +70,23 @@ def test_branch_point_is_where_the_exponent_vanishes(near_G_W):
     assert abs(g3 - g) < 1e-7
 
 
+def test_branch_records_are_keyed_on_every_module_they_run():
+    """MODULES (the records' code hash) covers every fullmodel module a branch computation
+    imports, lazily imported ones included: a change there must invalidate the records."""
+    code = ("import sys\n"
+            "from fullmodel import branches\n"
+            "branches.compute_branch({'branch': 'longitudinal', 'dF': 0.2, 'G': 0.2, 'N': 12, "
+            "'n_t': 8, 'c': 0.5})\n"
+            "branches.compute_branch({'branch': 'steady', 'dF': 0.2, 'G': 0.2, 'N': 12, "
+            "'n_t': 8, 'c': 0.5})\n"
+            "print(' '.join(sorted(m.split('.')[1] for m in sys.modules "
+            "if m.startswith('fullmodel.'))))\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    used = set(p.stdout.split())
+    assert "orbits" in used and used <= set(branches.MODULES), used - set(branches.MODULES)
+
+
 def _cli(*args, **kw):
     return subprocess.run([sys.executable, "-m", "fullmodel", *args], capture_output=True,
                           text=True, **kw)
