@@ -118,17 +118,12 @@ def library() -> ctypes.CDLL:
     lib.fm_residuals.restype = None
     lib.fm_jacobians.argtypes = [I, vp, vp, vp, D, D, D, vp, vp]
     lib.fm_jacobians.restype = None
-    lib.fm_radau_rhs.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, vp, vp, vp]
-    lib.fm_radau_rhs.restype = I
     lib.fm_pointwise.argtypes = [I, vp, vp, D, D, D, vp, vp]
     lib.fm_pointwise.restype = None
     lib.fm_factors.argtypes = [vp, vp, vp, vp, vp, vp, D, D, D, vp, vp, vp, vp, vp, vp, vp]
     lib.fm_factors.restype = I
     lib.fm_schur_solve.argtypes = [vp, I, vp, vp, vp]
     lib.fm_schur_solve.restype = None
-    lib.fm_radau_iteration.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, vp, vp,
-                                       vp, vp, vp, vp, vp, vp]
-    lib.fm_radau_iteration.restype = I
     lib.fm_radau_newton.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, D, I, D,
                                     vp, vp, vp]
     lib.fm_radau_newton.restype = I
@@ -292,51 +287,11 @@ class Problem:
                                 x.ctypes.data, work.ctypes.data)
         return x
 
-    def radau_iteration(self, u, Z, h, F0, F1, wt, coefficients, out):
-        """One simplified-Newton iteration of the Radau IIA stage equations in one C call
-        (residual.c, fm_radau_iteration): Z (contiguous (3, m)) updated in place, out =
-        (max |dZ| / wt, max |dZ|).  ``coefficients``: A^{-1}, rows 0-1 of T^{-1} (re, im),
-        T[:, 0], T[:, 1] (re, im) as contiguous float arrays.  Returns False (Z untouched) if
-        a residual is not finite."""
-        return self.iteration_call(u, Z, h, F0, F1, wt, coefficients, out)()
-
     def newton_call(self, u, Z, h, F0, F1, wt, coefficients, tol, max_iter):
         """A :class:`NewtonCall`: the Newton iteration of one step (the rules of
         ``timestep.Radau5._newton``) on these arrays, in one C call."""
         return NewtonCall(self, u, Z, h, F0, F1, wt, coefficients, tol, max_iter)
 
-    def iteration_call(self, u, Z, h, F0, F1, wt, coefficients, out):
-        """:meth:`radau_iteration` bound to its arrays: a function of no arguments for the
-        iterations of one step (the arrays' addresses converted once, not per iteration)."""
-        a = self._args
-        f = self.lib.fm_radau_iteration
-        args = (self.n, self.m, a[0], a[1], u.ctypes.data, Z.ctypes.data, h, self.force,
-                self.G, self.c, *coefficients, F0.ref, F1.ref, wt.ctypes.data,
-                out.ctypes.data, a[2], a[3])
-        return lambda: f(*args) != 0
-
-
-_DIAG = {}
-
-
-def _pointwise_dense(Pb, dtype):
-    """The dense (k, n, k', n) operator of pointwise coefficients Pb (k, k', n): diagonal in s."""
-    k, k2, n = Pb.shape
-    key = (k, k2, n)
-    if key not in _DIAG:
-        a, b, i = np.meshgrid(np.arange(k), np.arange(k2), np.arange(n), indexing="ij")
-        _DIAG[key] = (((a * n + i) * k2 + b) * n + i).reshape(-1)
-    out = np.zeros(k * n * k2 * n, dtype)
-    out[_DIAG[key]] = Pb.reshape(-1)
-    return out.reshape(k, n, k2, n)
-
-
-def _pointwise_times(Pb, Y):
-    """(Pb Y)[a, i, c, j] = sum_b Pb[a, b, i] Y[b, i, c, j]: pointwise coefficients times a
-    dense operator (one small matrix product per node)."""
-    k, k2, n = Pb.shape
-    Yf = Y.reshape(1, k2, n, -1)
-    return (Pb[:, :, :, None] * Yf).sum(axis=1).reshape((k, n) + Y.shape[2:])
 
 
 def _getrf():

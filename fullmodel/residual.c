@@ -99,8 +99,7 @@ void fm_jacobians(int n, const double *D, const double *f, const double *ft, dou
                   double G, double c, double *J, double *E)
 {
     int S = NF * n, N = n - 1;
-    const double *r = f, *t = f + 3 * n, *Fi = f + 6 * n, *M = f + 9 * n;
-    (void)r;
+    const double *t = f + 3 * n, *Fi = f + 6 * n, *M = f + 9 * n;
     memset(J, 0, (size_t)S * S * sizeof(double));
     memset(E, 0, (size_t)S * S * sizeof(double));
 #define JA(k, i, l, j) J[(size_t)((k) * n + (i)) * S + (l) * n + (j)]
