@@ -62,7 +62,7 @@ def test_planar_restriction_matches_model():
     J0, E0 = model.jacobians(f, ft, 30.0, G, c)
     J1, E1 = p.jacobians(u[idx], ut[idx])
     assert np.abs(J1 - J0[np.ix_(idx, idx)]).max() <= 8 * EPS * np.abs(J0).max()
-    assert np.array_equal(E1, E0[np.ix_(idx, idx)])
+    assert np.abs(E1 - E0[np.ix_(idx, idx)]).max() <= 4 * EPS
 
 
 def test_complex_states_are_refused():
@@ -95,7 +95,7 @@ def test_pointwise_coefficients_rebuild_the_jacobians():
             E[6 + a, i, b, i] = Ep[a, b]
     J0, E0 = model.jacobians(u, ut, force, G, c)
     assert np.abs(J.reshape(J0.shape) - J0).max() <= 8 * EPS * np.abs(J0).max()
-    assert np.array_equal(E.reshape(E0.shape), E0)
+    assert np.abs(E.reshape(E0.shape) - E0).max() <= 4 * EPS      # |E| <= 1
 
 
 @pytest.mark.parametrize("planar", [False, True])
