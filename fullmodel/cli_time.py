@@ -1,6 +1,7 @@
 """Subcommands ``run`` and ``sweep`` of ``python -m fullmodel`` (the full model in time).
 
     python -m fullmodel run --dF 0.1 --G 1 --json
+    python -m fullmodel run --dF 0.1 --G 6 --t-end 30 --refine     # the end handed to Newton
     python -m fullmodel sweep --dF 0.05:1:10 --G 0:3:13 [--scheduler ADDRESS] [--out-dir DIR]
 
 Registered through ``fullmodel.cli.subcommand`` when this module is imported (``cli.build_parser``
@@ -102,6 +103,12 @@ def run_options(parser):
     parser.add_argument("--verify", action="store_true",
                         help="also repeat the run at N + 4 and 1.5x the steps per period and add "
                         "the difference to the uncertainty (twice the cost)")
+    parser.add_argument("--refine", action="store_true",
+                        help="hand the end of the (first start's) run to Newton's method: one "
+                        "more period sampled, the periodic orbit (or steady state) it converges "
+                        "to, named, with its Floquet multipliers and stability and an error "
+                        "estimate at N + 4, nt + 8 (fullmodel.refine); also for a run that ends "
+                        "undetermined")
 
 
 def run_request(args):
@@ -126,11 +133,14 @@ def _run(parser):
                              "the validation stage supplies: python -m validation run --starts "
                              "prediction")
         results = []
+        refine = getattr(args, "refine", False)
         try:
             for i, (start, sense) in enumerate(starts):
                 cfg = runs.RunConfig(**dict(base, start=start, sense=sense,
                                             check=(i == 0 and not args.no_check)))
-                results.append(runs.run(args.dF, args.G, cfg))
+                results.append(runs.run(args.dF, args.G, cfg, keep_orbit=refine and i == 0))
+                if i == 0:
+                    cfg0 = cfg
             check = None
             if args.verify:
                 start, sense = starts[0]
@@ -139,10 +149,74 @@ def _run(parser):
                 check = runs.run(args.dF, args.G, fine)
         except runs.Unanswerable as exc:
             raise UsageError(str(exc)) from None
+        refined = None
+        if refine:
+            from .refine import refine_run
+            refined = refined_data(refine_run(results[0], cfg0))
+            results[0].pop("orbit", None)
         from . import report
         data = report.describe(results[0], check, others=results[1:])
-        return Report(data=data, text=report.describe_text(data))
+        text = report.describe_text(data)
+        if refined is not None:
+            data["refined"] = refined
+            text += "\n" + refined_text(refined)
+        return Report(data=data, text=text)
     return handler
+
+
+def refined_data(d: dict) -> dict:
+    """The JSON of ``run --refine``: ``refine.refine``'s result, every number rounded to its
+    error (the orbit's as ``orbit``'s JSON, ``cli_orbit.orbit_data``)."""
+    from .coefficients import significant
+    from .runs import jsonable
+    out = {"state": d["state"], "name": d["name"], "stability": d["stability"],
+           "stable": d["stable"], "method": d["method"], "reason": d["reason"],
+           "cost_cpu_s": {k: float(f"{v:.2g}") for k, v in d["cost"].items()}}
+    if "lambda" in d:
+        lam, err = complex(d["lambda"]), d["lambda_error"]
+        out["growth_rate"] = {"value": significant(lam.real, err),
+                              "error": float(f"{err:.1g}"),
+                              "meaning": "Re lambda of the steady state's rightmost eigenvalue "
+                                         "(error: distance to the companion resolution's)"}
+        out["steady_tip_x"] = {"value": significant(d["tip_x"], max(d["tip_x_error"], 1e-13)),
+                               "error": float(f"{max(d['tip_x_error'], 1e-13):.1g}")}
+    elif d.get("errors"):
+        from .cli_orbit import orbit_data
+        from .refine import ROUNDING_FLOOR
+        r = {"kind": d["name"], "dF": d["dF"], "G": d["G"], "c": d["c"],
+             "full_model": d["full_model"], "resolution": dict(d["resolution"]),
+             "observables": d["observables"], "errors": d["errors"], "nu": d["nu"],
+             "nu_error": d["nu_error"], "floquet": d["floquet"], "floquet_in_plane": None,
+             "stability": d["stability"], "stability_in_plane": None}
+        orb = orbit_data(r)
+        for k in ("Fc", "resolution", "observables", "nu", "floquet", "floquet_meaning"):
+            out[k] = orb[k]
+        out["error_estimate"] = ("|value(N, nt) - value(N + 4, nt + 8)|, the check solved from "
+                                 "the converged orbit re-interpolated, each at its own Fc; at "
+                                 f"least {ROUNDING_FLOOR:g} relative (Newton's rounding floor)")
+        out["check"] = d["check"]
+    elif d.get("converged"):
+        out["check"] = d.get("check")
+        out["note"] = "no error estimate (the check failed): no digits printed"
+    return jsonable(out)
+
+
+def refined_text(r: dict) -> str:
+    lines = [f"refined: {r['name']}, {r['stability']} ({r['method']}; "
+             f"{r['cost_cpu_s']['total']:.2g} CPU s)", f"  {r['reason']}"]
+    if "growth_rate" in r:
+        lines.append(f"  Re lambda {r['growth_rate']['value']}  [error "
+                     f"{r['growth_rate']['error']:.1g}]")
+    for k, e in r.get("observables", {}).items():
+        lines.append(f"  {k:12s} {e['value']:>20s}  [error {e['error']:.1g}]")
+    if "nu" in r:
+        lines.append(f"  {'nu':12s} {r['nu']['value']:>20s}  [error {r['nu']['error']:.1g}]")
+    f = r.get("floquet")
+    if f:
+        lines.append("  Floquet multipliers: " + ", ".join(
+            f"{m['re']}{'+' if not m['im'].startswith('-') else ''}{m['im']}i"
+            for m in f["multipliers"]))
+    return "\n".join(lines)
 
 
 @subcommand("sweep", "runs over a grid in (dF, G) on dask.distributed, each written as it "

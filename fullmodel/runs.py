@@ -427,6 +427,33 @@ def _settle(u0, ut0, N, spp, force, G, cfg, omega, amp_floor, nus, t_end):
             "ut": _full(ut_final, idx, n_f), "window": Tw}
 
 
+def sample_states(u, ut, N: int, force: float, G: float, cfg: RunConfig, h: float,
+                  n_steps: int, every: int = 1):
+    """Continue a run from its final (u, ut) (full size) by n_steps fixed Radau IIA steps of h,
+    with the run's stepper and policy (cfg, as in :func:`_settle`; the xz problem if cfg.planar).
+
+    Returns (states, ut_end): the full-size states every ``every`` steps, the first being u
+    (``refine`` samples one more period of a run so).
+    """
+    idx = planar_restriction(N) if cfg.planar else None
+    res, jac = _problem(force, G, cfg.c, N, idx)
+    u0, ut0 = np.asarray(u, float), np.asarray(ut, float)
+    if idx is not None:
+        u0, ut0 = u0[idx], ut0[idx]
+    from .compiled import make_stepper
+    stepper = make_stepper(cfg.stepper, N, force, G, cfg.c, idx, res, jac, h,
+                           newton_tol=cfg.newton_tol, weights=_weights(N, idx),
+                           jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
+    n_f = model.state_size(N)
+    states = []
+
+    def observe(t, uu, uut):
+        states.append(_full(np.array(uu), idx, n_f))
+        return False
+    _, _, ut_end = integrate(stepper, u0, ut0, 0.0, n_steps, observe=observe, every=every)
+    return np.array(states), _full(ut_end, idx, n_f)
+
+
 def _resample_state(u, N_from, N_to):
     """A full state at N_from + 1 nodes interpolated (Chebyshev) to N_to + 1 nodes."""
     from .collocation import interpolate, nodes
@@ -630,7 +657,7 @@ def run(dF: float, G: float, cfg: RunConfig | None = None, start_amplitude=None,
     out["wall_s"] = time.perf_counter() - t_start
     out["cpu_s"] = time.process_time() - cpu_start
     if keep_orbit:
-        out["orbit"] = {"t": t_arr, "X": X, "u_final": s["u"]}
+        out["orbit"] = {"t": t_arr, "X": X, "u_final": s["u"], "ut_final": s["ut"]}
     return out
 
 

@@ -10,7 +10,10 @@ predictions, with the amplitude equation's thresholds); this module reads it
     10%); the panel shows the finest level's error;
   - the state: whether the full model's verdict is the predicted state.  Undetermined runs (not
     settled by t_end) are shown as such, never as "not predicted"; failed runs are marked,
-    their reason kept in the map data.
+    their reason kept in the map data.  An undetermined or failed point that
+    ``python -m validation refine-map`` resolved by Newton's method (the entry's ``refined``:
+    a stable state found from the run's end or by continuation from a neighbour) is drawn with
+    that state, ringed: resolved, not settled by its run.
 :func:`validity_fig` draws it; :func:`validity_figure` saves it through
 ``artifacts.figures.save`` (a file is rewritten only when what it shows changes).
 """
@@ -22,7 +25,8 @@ from pathlib import Path
 import numpy as np
 
 
-#: schema 3: predictions from the pipeline's products, thresholds in the file
+#: schema 3: predictions from the pipeline's products, thresholds in the file; an open point may
+#: carry ``refined`` (``python -m validation refine-map``), an optional field: no new schema
 MAP_SCHEMA = 3
 
 #: the classes of a map point (the state panel's legend)
@@ -52,7 +56,16 @@ def table(entries) -> list:
     class (:data:`CLASSES`)."""
     rows = []
     for e in entries:
-        if e.get("failed"):
+        ref = e.get("refined") or {}
+        resolved = ((e.get("failed") or not e["settled"])
+                    and ref.get("state") not in (None, "undetermined"))
+        if resolved:
+            # an open point resolved by Newton's method (validation refine-map): classed by the
+            # resolved state, and marked as resolved so (its run's verdict stays in the entry)
+            e = dict(e, state=ref["state"], resolved=ref.get("method", "Newton"))
+            cls = ("no comparison" if e["predicted"] is None else
+                   "predicted state" if ref["state"] == e["predicted"] else "another state")
+        elif e.get("failed"):
             cls = "failed"
         elif not e["settled"]:
             cls = "undetermined"
@@ -92,6 +105,8 @@ MARKERS = {"circular whirling": "o", "elliptical whirling": "s", "transverse bea
 #: colour of each class (:data:`CLASSES`) on the state panel
 CLASS_COLOURS = {"predicted state": "k", "another state": "tab:red", "undetermined": "0.55",
                  "failed": "tab:purple", "no comparison": "tab:blue"}
+#: ring around a point whose unsettled or failed run was resolved by Newton's method
+RESOLVED_COLOUR = "tab:green"
 FIGURE_NAME = "fig_fullmodel_validity"
 #: savefig options (both formats; artifacts.figures adds no creation date to a PDF)
 SAVEFIG = {"dpi": 150}
@@ -128,7 +143,8 @@ def validity_fig(entries, thresholds=None):
                                (axes[1], "frequency", r"error of $\nu$")):
             use = [r for r in rows if r["errors"].get(key) is not None and r["errors"][key] > 0]
             unresolved = [r for r in rows if r["cls"] in ("predicted state", "another state")
-                          and r["state"] != "steady deflection" and r["errors"].get(key) is None]
+                          and r["state"] != "steady deflection" and r["errors"].get(key) is None
+                          and not r.get("resolved")]
             if unresolved:
                 ax.scatter([r["dF"] for r in unresolved], [r["G"] for r in unresolved], s=120,
                            marker="s", facecolors="none", edgecolors="0.55", linewidths=0.8)
@@ -157,6 +173,9 @@ def validity_fig(entries, thresholds=None):
             mk = MARKERS["failed" if r["cls"] == "failed" else
                          "undetermined" if r["cls"] == "undetermined" else r["state"]]
             ax.scatter(r["dF"], r["G"], marker=mk, s=50, color=CLASS_COLOURS[r["cls"]])
+            if r.get("resolved"):
+                ax.scatter(r["dF"], r["G"], marker="o", s=190, facecolors="none",
+                           edgecolors=RESOLVED_COLOUR, linewidths=1.2)
         handles = [plt.Line2D([], [], marker=m, ls="", color="k", label=s)
                    for s, m in MARKERS.items() if s not in ("undetermined", "failed")]
         handles += [plt.Line2D([], [], marker=MARKERS["undetermined"], ls="",
@@ -167,10 +186,17 @@ def validity_fig(entries, thresholds=None):
                                label="failed (reason in the map data)"),
                     plt.Line2D([], [], marker="o", ls="", color=CLASS_COLOURS["another state"],
                                label="settled in another state than predicted")]
+        n_resolved = sum(bool(r.get("resolved")) for r in rows)
+        if n_resolved:
+            handles.append(plt.Line2D([], [], marker="o", ls="", markerfacecolor="none",
+                                      markeredgecolor=RESOLVED_COLOUR, markersize=11,
+                                      label="run unsettled: state resolved by Newton's method "
+                                            "(orbit solver)"))
         counts = {c: sum(r["cls"] == c for r in rows) for c in CLASSES}
         says = {"predicted state": "as predicted", "another state": "in another state"}
         ax.set_title("state of the full model: " + ", ".join(
-            f"{n} {says.get(c, c)}" for c, n in counts.items() if n))
+            f"{n} {says.get(c, c)}" for c, n in counts.items() if n)
+            + (f"\n({n_resolved} resolved by Newton's method)" if n_resolved else ""))
         for ax in axes:
             if len(dF_all) and dF_all.min() > 0:
                 ax.set_xscale("log")

@@ -115,7 +115,13 @@ MEANING = {
     "unchecked_errors": "errors of a run without a resolution check (not plotted)",
     "failed": "the error of a run that gave no result",
     "thresholds": "the amplitude equation's thresholds as dF / G^2 (dynamics.closed_forms): W "
-                  "eq. (threshold W), par and perp eqs. (thresholds); drawn on the map"}
+                  "eq. (threshold W), par and perp eqs. (thresholds); drawn on the map",
+    "refined": "for an undetermined or failed point: the state Newton's method resolves it to "
+               "(python -m validation refine-map, validation.refine): state (undetermined when "
+               "no candidate is stable or several stable states differ), stable, method (the "
+               "run's final state refined, or continuation of a neighbour's state), from (the "
+               "neighbours), candidates (each with its stability, the leading non-trivial "
+               "Floquet exponent or eigenvalue and its error), N and n_t, cost in CPU s"}
 
 
 def _rank(e):
