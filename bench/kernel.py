@@ -147,6 +147,11 @@ def overhead_times(kern, p):
     return out
 
 
+def us(seconds):
+    """Seconds in microseconds to 0.1 us (a rounded zero printed without its sign)."""
+    return f"{round(seconds * 1e6, 1) + 0.0:.1f}"
+
+
 def halves(o):
     """How much the overhead (best single minus best batch) from the first half of the
     repetitions differs from that of the second half (0 with one repetition)."""
@@ -403,11 +408,11 @@ def main():
     for tol in TOLS:
         o = over[tol]
         s1, bt, cl = min(o["single"]), min(o["batch"]), o["c_loop"] and min(o["c_loop"])
-        lib = "n/a" if not cl else f"{(cl - bt) * 1e6:.1f} us"
-        call = "n/a" if not cl else f"{(s1 - cl) * 1e6:.1f} us"
-        w(f"| {tol:.0e} | {s1 * 1e6:.1f} us | {rows[('kernel, ctypes path', tol)][1] * 1e6:.1f} "
-          f"us | {bt * 1e6:.1f} us | {(s1 - bt) * 1e6:.1f} us | {halves(o) * 1e6:.1f} us | {lib} "
-          f"| {call} | {'yes' if same_paths[tol] else 'NO'} |")
+        lib = "n/a" if not cl else f"{us(cl - bt)} us"
+        call = "n/a" if not cl else f"{us(s1 - cl)} us"
+        w(f"| {tol:.0e} | {us(s1)} us | {us(rows[('kernel, ctypes path', tol)][1])} us | "
+          f"{us(bt)} us | {us(s1 - bt)} us | {us(halves(o))} us | {lib} | {call} | "
+          f"{'yes' if same_paths[tol] else 'NO'} |")
     w("")
     w("## Speed-up of the kernel per trajectory (CPU time; wall time in brackets)")
     w("")
@@ -499,7 +504,7 @@ def summary_rows(rows, ns_rhs_cpu, thr, builds, ratio_equal_err, path, overhead)
     over = [min(overhead[t]["single"]) - min(overhead[t]["batch"]) for t in stols]
     out.append(row(f"kernel single call ({path}): overhead over the batch per trajectory, CPU "
                    f"time, tol {' / '.join(short(t) for t in stols)}",
-                   " / ".join(f"{o * 1e6:.1f} us" for o in over), f"< {TARGET_OVERHEAD_US:g} us",
+                   " / ".join(f"{us(o)} us" for o in over), f"< {TARGET_OVERHEAD_US:g} us",
                    max(over) < TARGET_OVERHEAD_US * 1e-6))
     vals = [ratio_equal_err("solve_ivp", t, "kernel") for t in stols]
     out.append(row(f"kernel vs solve_ivp (DOP853) at equal error, single call ({path}), tol "
