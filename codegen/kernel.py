@@ -242,9 +242,9 @@ class Kernel:
 
     ``single_call``: how ``integrate`` reaches the library. "extension" (a CPython extension,
     codegen/single_call.c, that calls the library's sf_integrate directly: about 1 us of
-    overhead a call), "ctypes" (about 16 us; bench/kernel.py measures both), or "auto" (the default:
-    the extension, or ctypes with a one-line note on stderr if the extension cannot be built,
-    e.g. without Python's headers). Both call the same library function, so their results are
+    overhead a call), "ctypes" (about 16 us; bench/kernel.py measures both), or "auto" (the
+    default: the extension, or ctypes with a one-line note on stderr if the extension cannot be
+    built, e.g. without Python's headers). Both call the same library function, so their results are
     identical bit for bit; ``single_call_path`` says which one runs.
     """
 
@@ -294,7 +294,8 @@ class Kernel:
         lib.sf_bench_rhs.argtypes = [vp, vp, L, vp]
         lib.sf_bench_rhs.restype = D
         self.single_call_path = "ctypes"
-        if single_call != "ctypes":
+        # a subclass's own integrate is left in place
+        if single_call != "ctypes" and type(self).integrate is Kernel.integrate:
             self._bind_extension(lib_dir, required=single_call == "extension")
 
     def _bind_extension(self, lib_dir, required):
