@@ -1,14 +1,16 @@
 """The collocated full model compiled to C (fullmodel/residual.c): residual, Jacobians, Radau stages.
 
 The C file translates :func:`fullmodel.model.residual`, ``jacobian_u`` and ``jacobian_ut`` (the
-discretisation stated in ``model``'s docstring) for real arrays, and adds the two inner loops of
-the Radau IIA simplified Newton iteration (``timestep.CompiledRadau5``): the three stage
-residuals transformed to the eigenbasis of A^{-1} in one call, and the back-transformed update
-with its scaled norm.  ``model`` stays the reference: the tests compare this module with it to
-rounding at random states, G and c.  Complex states are not supported here (``model``'s functions
-take them).
+discretisation stated in ``model``'s docstring) for real arrays, and adds what the Radau IIA
+stepper (``timestep.CompiledRadau5``) needs: the pointwise coefficients of J and E, the
+factorisation of a Newton matrix J + sigma E through its Schur complement on t (the (r, Fint, M)
+block is block triangular with constant diagonal blocks, so only a matrix of size 3(N+1) is
+LU-factorised; LAPACK's getrf and BLAS's dgemm are scipy's, handed over as function pointers),
+its solves, and the whole simplified Newton iteration of a step.  ``model`` stays the reference:
+the tests compare this module with it to rounding at random states, G and c.  Complex states are
+not supported here (``model``'s functions take them).
 
-The library is built by :func:`library` with the system's C compiler ($CC, else ``cc``) at -O2
+The library is built by :func:`library` with the system's C compiler ($CC, else ``cc``) at -O3
 without fused multiply-add contraction, and cached under ``artifacts.LIB`` by the sha256 of the C
 text, the command line and the compiler's identity, so it is rebuilt exactly when one of them
 changes.  It shares nothing with ``codegen`` (the full model is the independent validation).
@@ -21,6 +23,11 @@ Public API (the fast batched residual for other full-model solvers)
 ``Problem.residual(u, ut)``            R(u, u_t), as ``model.residual`` (restricted to idx)
 ``Problem.residuals(U, Ut)``           R at each row of U, Ut (shape (k, m)): a batch, one C call
 ``Problem.jacobians(u, ut)``           (dR/du, dR/du_t) dense, as ``model.jacobians``
+``Problem.pointwise(u, ut)``           (P, Ep): the pointwise parts of dR/du and dR/du_t
+``Problem.factor(P, Ep, sigma)``       J + sigma E factorised (real or complex sigma), and
+``Problem.solve(F, b)``                (J + sigma E)^{-1} b through it: e.g. the shifted solves
+                                       of an eigenvalue or Floquet computation
+``Problem.factor_pair(P, Ep, s0, s1)`` the real and the complex factor of a Radau step at once
 ``make_stepper(kind, ...)``            the time-stepper of a run: "compiled" (default of
                                        ``runs.RunConfig``) or "reference" (``timestep.Radau5``
                                        on ``model``'s numpy functions)

@@ -16,6 +16,7 @@
  */
 #include <complex.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -71,7 +72,7 @@ static void residual_full(int n, const double *D, const double *f, const double 
 }
 
 /* R at (u, ut) of the restricted problem: work holds 36 n doubles. */
-void fm_residual(int n, int m, const long *idx, const double *D, const double *u,
+void fm_residual(int n, int m, const int64_t *idx, const double *D, const double *u,
                  const double *ut, double force, double G, double c, double *out, double *work)
 {
     double *f = work, *ft = work + NF * n, *R = work + 2 * NF * n;
@@ -86,7 +87,7 @@ void fm_residual(int n, int m, const long *idx, const double *D, const double *u
 }
 
 /* R at k states: rows U[i], Ut[i] (each m long) into out[i] (fm_residual for each). */
-void fm_residuals(int k, int n, int m, const long *idx, const double *D, const double *U,
+void fm_residuals(int k, int n, int m, const int64_t *idx, const double *D, const double *U,
                   const double *Ut, double force, double G, double c, double *out, double *work)
 {
     for (int i = 0; i < k; i++)
@@ -158,7 +159,7 @@ void fm_jacobians(int n, const double *D, const double *f, const double *ft, dou
  * b0 = -Re Rt_0 (m reals) and b1 = -Rt_1 (m complex, interleaved re, im).  ainv: A^{-1} (3 x 3,
  * row-major); ti_re, ti_im: the first two rows of T^{-1} (2 x 3 each).  work: 36 n doubles.
  * Returns 1 if every residual is finite, 0 otherwise. */
-int fm_radau_rhs(int n, int m, const long *idx, const double *D, const double *u,
+int fm_radau_rhs(int n, int m, const int64_t *idx, const double *D, const double *u,
                  const double *Z, double h, double force, double G, double c,
                  const double *ainv, const double *ti_re, const double *ti_im,
                  double *b0, double *b1, double *Rst, double *work)
@@ -565,7 +566,7 @@ void fm_schur_solve(const fm_factor *F, int kind, const void *b, void *x, void *
  * CompiledRadau5): right-hand sides (fm_radau_rhs), the real and the complex structured solve,
  * the update (fm_radau_update).  out[0] = max |dZ| / wt, out[1] = max |dZ|; returns 0 if a
  * residual is not finite (Z untouched), 1 otherwise.  work: 36 n + 10 m doubles. */
-int fm_radau_iteration(int n, int m, const long *idx, const double *D, const double *u,
+int fm_radau_iteration(int n, int m, const int64_t *idx, const double *D, const double *u,
                        double *Z, double h, double force, double G, double c,
                        const double *ainv, const double *ti_re, const double *ti_im,
                        const double *t0, const double *t1_re, const double *t1_im,
@@ -591,7 +592,7 @@ int fm_radau_iteration(int n, int m, const long *idx, const double *D, const dou
  * remaining error theta / (1 - theta) |dZ_k| below tol; fail when theta reaches 1 (unless the
  * increment is at the round-off floor), a residual or an increment is not finite, or max_iter
  * iterations are used.  out = (residual sweeps, iterations, rate).  Returns 1 if converged. */
-int fm_radau_newton(int n, int m, const long *idx, const double *D, const double *u,
+int fm_radau_newton(int n, int m, const int64_t *idx, const double *D, const double *u,
                     double *Z, double h, double force, double G, double c,
                     const double *const *coef, const fm_factor *F0, const fm_factor *F1,
                     const double *wt, double tol, int max_iter, double floor, double *out,
