@@ -75,22 +75,38 @@ def switch_values_ae(c, dF) -> dict:
             "G_perp": math.sqrt(dF / t["perp"])}
 
 
-def ae_diagram(c, dF, G_max, n=81) -> dict:
+def ae_diagram(c, dF, G_max, n=161, G_min_fraction=0.02) -> dict:
     """The amplitude equation's branches at fixed dF over G in (0, G_max]: per branch the points
-    (G, semi_major, semi_minor, eccentricity, angle_deg, nu, stability kind)."""
-    from dynamics.states import states_at
-    out = {b: [] for b in COLOURS}
+    (G, semi_major, semi_minor, eccentricity, angle_deg, nu, stability kind).
+
+    Steady deflection and the two beating states at n values of G (``dynamics.states``: closed
+    forms polished by Newton, 4x4 stability); elliptical whirling from one pseudo-arclength branch
+    in lambda = dF / G^2 at G = 1 (``dynamics.continuation``), mapped by the factorisation of
+    Sec. 4.2: A = G Ahat(lambda), nu = G^2 nuhat(lambda), G = sqrt(dF / lambda)."""
+    from dynamics.continuation import elliptical_whirling_branch
+    from dynamics.states import beating_state, make_state
+
+    def point(G, A, nu, kind):
+        e = predict.ellipse(A) if np.any(np.asarray(A) != 0) else None
+        return {"G": float(G), "semi_major": e["semi_major"] if e else 0.0,
+                "semi_minor": e["semi_minor"] if e else 0.0,
+                "eccentricity": e["eccentricity"] if e else math.nan,
+                "angle_deg": e["angle_deg"] if e else math.nan, "nu": float(nu),
+                "stability": kind}
+    out = {"steady": [], "longitudinal": [], "transverse": [], "elliptical": []}
     for G in np.linspace(0.0, G_max, n)[1:]:
-        for s in states_at(c, dF, float(G)):
-            b = AE_BRANCH.get(s.name)
-            if b is None:
-                continue
-            e = predict.ellipse(s.A) if np.any(s.A != 0) else None
-            out[b].append({"G": float(G), "semi_major": e["semi_major"] if e else 0.0,
-                           "semi_minor": e["semi_minor"] if e else 0.0,
-                           "eccentricity": e["eccentricity"] if e else math.nan,
-                           "angle_deg": e["angle_deg"] if e else math.nan, "nu": s.nu,
-                           "stability": s.stability.kind})
+        s = make_state("steady deflection", np.zeros(2, complex), 0.0, dF, G, c)
+        out["steady"].append(point(G, s.A, s.nu, s.stability.kind))
+        for key, d in (("longitudinal", "x"), ("transverse", "y")):
+            s = beating_state(c, dF, G, d)
+            if s is not None:
+                out[key].append(point(G, s.A, s.nu, s.stability.kind))
+    br = elliptical_whirling_branch(c, dF / (G_min_fraction * G_max) ** 2, n_max=400)
+    for lam, A, nu, kind in zip(br.lam, br.A, br.nu, br.kind):
+        if lam > 0 and math.sqrt(dF / lam) <= G_max:
+            G = math.sqrt(dF / lam)
+            out["elliptical"].append(point(G, G * A, G * G * nu, kind))
+    out["elliptical"].sort(key=lambda q: q["G"])
     return out
 
 

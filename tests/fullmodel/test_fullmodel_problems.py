@@ -15,6 +15,8 @@ REQUESTS = {
     "figures": ["figures", "--out-dir", "{tmp}/figs"],
     "run": ["run", "--dF", "0.1", "--G", "0"],
     "sweep": ["sweep", "--dF", "0.1", "--G", "0", "--out-dir", "{tmp}/sweep"],
+    "orbit": ["orbit", "--dF", "0.1", "--G", "0", "--kind", "whirling"],
+    "continue": ["continue", "--dF", "0.1", "--G", "0:1", "--out-dir", "{tmp}/branches"],
 }
 
 
