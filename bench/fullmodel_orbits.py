@@ -137,9 +137,11 @@ def floquet_methods(dF=0.2, N=24, n_t=16):
     o = orbits.solve_orbit(N, n_t, F, 0.0, 0.5, U, Omega)
     hill, t_h = _cpu(lambda: orbits.floquet(o))
     frame, t_f = _cpu(lambda: orbits.rotating_floquet(N, F, 0.5, u, Om))
-    a = np.sort_complex(hill.exponents[~hill.trivial])
-    b = np.sort_complex(frame.exponents[~frame.trivial][:len(a)])
-    diff = float(np.abs(a - b).max()) if len(a) else float("nan")
+    a = hill.exponents[~hill.trivial]
+    b = frame.exponents[~frame.trivial]
+    # each of Hill's exponents against the nearest of the frame's (sorting would pair a
+    # conjugate pair crosswise when their real parts differ in the last digits)
+    diff = float(max(np.abs(b - z).min() for z in a)) if len(a) else float("nan")
     return (f"Whirling at dF = {dF:g}, N = {N}: the non-trivial exponents nearest 0 by Hill's method "
             f"(n_t = {n_t}, shift-invert Arnoldi, {t_h:.2f} CPU s) and by the rotating frame's dense "
             f"eigenvalues ({t_f:.2f} CPU s) differ by at most {diff:.1e}; exponents "

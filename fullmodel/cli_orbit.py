@@ -107,6 +107,9 @@ def orbit_data(r: dict) -> dict:
                                                        max(f["margin"], 1e-12)),
                 "unresolved": [{"re": f"{complex(m).real:.3g}", "im": f"{complex(m).imag:.3g}"}
                                for m in f.get("unresolved", [])] or None,
+                "searched": [{"shift": f"{complex(x['shift']).real:.3g}{complex(x['shift']).imag:+.4g}i",
+                              "radius": float(f"{x['radius']:.3g}")} for x in f.get("searched", [])]
+                or None,
                 "stability": f["stability"]}
     res = r["resolution"]
     return {
@@ -128,7 +131,9 @@ def orbit_data(r: dict) -> dict:
         "floquet_meaning": "exponents mu of perturbations e^(mu t) p(t), p periodic (folded into "
                            "|Im mu| <= Omega/2), multipliers exp(2 pi mu / Omega); 'trivial' names "
                            "the symmetry an exponent 0 belongs to; stability from the non-trivial "
-                           "ones against their error",
+                           "ones against their error; 'searched': every exponent within that radius "
+                           "of that shift was computed (shift-invert Arnoldi); 'unresolved': found at "
+                           "one resolution only (a truncation artefact), not judged on",
         "stability": r["stability"], "stability_in_plane": r["stability_in_plane"],
         "comparison": {"available": False,
                        "note": "the amplitude equation's state beside it: python -m validation "

@@ -301,6 +301,8 @@ class Floquet:
     trivial: np.ndarray
     names: list
     unresolved: list = field(default_factory=list)
+    #: (shift, radius): every exponent within radius of a shift was searched for there
+    searched: list = field(default_factory=list)
 
     @property
     def leading(self) -> complex:
@@ -332,7 +334,8 @@ def _fold(mu, Omega):
 
 
 def floquet(orbit: Orbit, k: int = 10, sigma: float = 0.05) -> Floquet:
-    """The k Floquet exponents nearest 0 (shift-invert at sigma), folded, deduplicated, classified.
+    """The Floquet exponents nearest 0 and nearest +-i Omega/2 (shift-invert at sigma and at
+    sigma + i Omega/2, k each), folded, deduplicated, classified.
 
     The trivial exponents: one per symmetry generator (D U; at G = 0 also E U, unless the orbit
     is a rotating wave, where they coincide), each the small exponent whose eigenvector lies
@@ -341,11 +344,24 @@ def floquet(orbit: Orbit, k: int = 10, sigma: float = 0.05) -> Floquet:
     ix = _indices(orbit.N, orbit.block)
     U, Om = orbit.U, orbit.Omega
     _, K, _, M, (Jus, Jts) = orbit_matrices(U, Om, orbit.force, orbit.G, orbit.c, ix, dense=True)
-    lu = OrbitLU(Jus, Jts, Om, sigma)
     n = K.shape[0]
-    op = spla.LinearOperator((n, n), matvec=lambda v: lu.solve(M @ v), dtype=float)
-    nu, V = spla.eigs(op, k=min(k, n - 2), which="LM", tol=1e-13, maxiter=5000)
-    mu = sigma - 1.0 / nu
+    found, vecs, searched = [], [], []
+    # two shifts: sigma finds the exponents nearest 0 (the slow ones of the weakly nonlinear
+    # regime), sigma + i Omega/2 those nearest the strip's edge +-i Omega/2 (a multiplier near -1,
+    # period doubling), which the first can miss; each owns its half of the strip
+    for shift in (sigma, sigma + 0.5j * Om):
+        lu = OrbitLU(Jus, Jts, Om, shift)
+        dtype = float if np.isrealobj(shift) else complex
+        op = spla.LinearOperator((n, n), matvec=lambda v, lu=lu: lu.solve(M @ v), dtype=dtype)
+        nu_, V_ = spla.eigs(op, k=min(k, n - 2), which="LM", tol=1e-13, maxiter=5000)
+        mu_ = shift - 1.0 / nu_
+        searched.append((complex(shift), float(np.abs(mu_ - shift).max())))
+        near_edge = np.abs(_fold(mu_, Om).imag) > Om / 4
+        own = ~near_edge if np.isrealobj(shift) else near_edge
+        found.append(mu_[own])
+        vecs.append(V_[:, own])
+    mu = np.concatenate(found)
+    V = np.concatenate(vecs, axis=1)
     D = fourier_diff_matrix(orbit.n_t)
     gens = {"time shift": (D @ U)[:, ix].reshape(-1)}
     if orbit.G == 0.0 and orbit.block == "all":
@@ -389,7 +405,7 @@ def floquet(orbit: Orbit, k: int = 10, sigma: float = 0.05) -> Floquet:
         names[best] = g
     triv = [bool(nm) for nm in names]
     return Floquet(exponents=exps, multipliers=np.exp(2 * np.pi * exps / Om),
-                   trivial=np.asarray(triv, bool), names=names)
+                   trivial=np.asarray(triv, bool), names=names, searched=searched)
 
 
 # ---------------------------------------------------------------------------- observables

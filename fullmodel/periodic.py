@@ -191,7 +191,8 @@ def _floquet_pair(o, oc, k):
     ok = fl.trivial | (err <= UNRESOLVED * (1 + np.abs(fl.exponents)))
     dropped = [complex(m) for m in fl.exponents[~ok]]
     fl = orbits.Floquet(fl.exponents[ok], fl.multipliers[ok], fl.trivial[ok],
-                        [n for n, keep in zip(fl.names, ok) if keep], unresolved=dropped)
+                        [n for n, keep in zip(fl.names, ok) if keep], unresolved=dropped,
+                        searched=fl.searched)
     err = err[ok]
     free = ~fl.trivial
     margin = float(err[free].max()) if free.any() else 0.0
@@ -203,6 +204,7 @@ def _floquet_json(fl, err, margin):
             "multipliers": [complex(m) for m in fl.multipliers], "trivial": fl.names,
             "leading": complex(fl.leading), "margin": margin,
             "unresolved": fl.unresolved,
+            "searched": [{"shift": complex(a), "radius": r} for a, r in fl.searched],
             "stability": verdict(fl, max(margin, 1e-9))}
 
 

@@ -51,10 +51,11 @@ def test_hill_floquet_equals_rotating_frame(rotating):
     o = orbits.solve_orbit(N, 12, F, 0.0, C, U, Omega)
     hill = orbits.floquet(o)
     frame = orbits.rotating_floquet(N, F, C, u, Om)
-    free_h = np.sort_complex(hill.exponents[~hill.trivial])
-    free_f = np.sort_complex(frame.exponents[~frame.trivial][:len(free_h)])
+    free_h = hill.exponents[~hill.trivial]
+    free_f = frame.exponents[~frame.trivial]
     assert len(free_h) == 3
-    assert np.abs(free_h - free_f).max() < 1e-7
+    # each against the nearest (a sort could pair a conjugate pair crosswise)
+    assert max(np.abs(free_f - z).min() for z in free_h) < 1e-7
     assert hill.names.count("time shift (= rotation)") == 1
     assert np.all(free_h.real < 0)            # circular whirling is stable (paper Sec. 4)
 
