@@ -119,7 +119,9 @@ def _steady_candidate(dF, G, N, c):
 def _orbit_candidate(kind, dF, G, N, n_t, c):
     from fullmodel import orbits, periodic
     from fullmodel.refine import judge, name_orbit
-    r = periodic.orbit_report(kind, dF, G, N=N, n_t=n_t, c=c)
+    # at the point's own N (its run's, and the steady candidate's): the resolution ladder of
+    # orbit_report is not climbed (tol = inf), the check at N + 4, n_t + 8 is the error estimate
+    r = periodic.orbit_report(kind, dF, G, N=N, n_t=n_t, c=c, tol=math.inf)
     obs = orbits.tip_observables(r["orbit"])
     state, sense = name_orbit(obs)
     fl = r["floquet"]
@@ -127,6 +129,7 @@ def _orbit_candidate(kind, dF, G, N, n_t, c):
     return {"state": state, "sense": sense, "stability": judge(lead, fl["margin"]),
             "leading": _round_to(lead, fl["margin"]), "leading_error": _round(fl["margin"], 1),
             "semi_major": _round_to(r["observables"]["semi_major"], r["errors"]["semi_major"]),
+            "N": r["resolution"]["N"], "n_t": r["resolution"]["n_t"],
             "method": f"periodic orbit '{kind}' by Newton, continued in G from its G = 0 seed "
                       f"(error estimate: N + 4, n_t + 8 from its own seed)"}
 

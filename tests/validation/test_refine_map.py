@@ -105,3 +105,23 @@ def test_bad_input_one_line_exit_2_nothing_written(tmp_path, capsys, make, argv,
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("validation: error:") and contains in err[0]
     assert (f.read_text() if f.exists() else None) == text
+
+
+def test_a_point_with_its_runs_final_state_is_refined_from_it():
+    """A sweep record of the point (same configuration) with its final state: refined from it."""
+    from fullmodel import sweep as fs
+    config = {"N": 12, "steps_per_period": 8, "window_periods": 2, "settle_tol": 1e-4,
+              "t_end": 3.0}
+    result = fs.compute_run({"dF": 0.2, "G": 0.0, "config": config})
+    assert not result["verdict"]["settled"] and result["final_state"] is not None
+    rec = {"params": {"dF": 0.2, "G": 0.0, "config": config}, "result": result}
+    entry = dict(_entry(0.2, 0.0, "undetermined", settled=False, predicted="circular whirling"),
+                 steps_per_period=8, t_end=3.0)
+    ref = refine.resolve(entry, [entry], records=[rec])
+    (cand,) = ref["candidates"]
+    assert cand["kind"] == "run end" and cand["method"].startswith("the run's final state")
+    assert ref["state"] == "circular whirling" and ref["stable"] is True
+    assert cand["leading"] < -2 * cand["leading_error"]
+    # a record of another configuration is not this point's run
+    other = dict(rec, result=dict(result, config=dict(result["config"], t_end=60.0)))
+    assert refine.resolve(entry, [entry], records=[other])["candidates"] == []
