@@ -121,7 +121,9 @@ def orbit_data(r: dict) -> dict:
         "method": ("rotating frame: R(u, Omega e_z x u) = 0, exact in time" if r["kind"] == "whirling"
                    else "Fourier collocation in time with a phase condition, period unknown"),
         "resolution": res,
-        "error_estimate": ("|value(N, nt) - value(N_check, nt_check)|, each at its own Fc"
+        "error_estimate": ("|value(N, nt) - value(N_check, nt_check)|, each at its own Fc; (N, nt) "
+                           "raised by (4, 8) until the main observables agree to 1e-8 (the "
+                           "ladder in resolution)"
                            if res["n_t"] else "|value(N) - value(N_check)|, each at its own Fc"),
         "observables": obs,
         "nu": _entry(r["nu"], r["nu_error"], "Omega - omega (frequency shift from the own Hopf "

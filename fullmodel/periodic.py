@@ -228,47 +228,78 @@ def _whirling_report(dF, N, N_check, c, own, own_c):
     return o, oc, (fl, err, float(err[free].max()) if free.any() else 0.0)
 
 
-def orbit_report(kind, dF, G, N=24, n_t=16, c=0.5, N_check=None, n_t_check=None, k=10,
-                 progress=None):
-    """The orbit of ``kind`` at (dF, G) with Floquet multipliers, each number with an error estimate.
+#: relative agreement of the main observables between two resolutions at which the ladder stops
+LADDER_TOL = 1e-8
+#: (N, n_t) steps of the ladder and how many rungs it may climb
+LADDER_STEP, LADDER_RUNGS = (4, 8), 3
 
-    Returns a JSON-ready dict: the observables at (N, n_t) and their differences from
-    (N_check, n_t_check) (defaults N + 4, n_t + 8), the Floquet exponents and multipliers in the
-    whole space (and, for the planar kinds, within the xz plane), which are trivial (symmetry),
-    the stability verdicts with their margins, and the own Fc, omega of each resolution.
-    Circular whirling is solved in the rotating frame (exact in time: n_t plays no part).
-    """
-    N_check = N + 4 if N_check is None else N_check
-    n_t_check = n_t + 8 if n_t_check is None else n_t_check
-    own = threshold_G0(N, c)[:2]
-    own_c = threshold_G0(N_check, c)[:2]
-    planar = {}
+
+def _pair(kind, dF, G, N, n_t, N_check, n_t_check, c, progress):
+    own, own_c = threshold_G0(N, c)[:2], threshold_G0(N_check, c)[:2]
     if kind == "whirling":
         if G != 0:
             raise ValueError("whirling is a G = 0 state; at G > 0 use elliptical")
-        o, oc, fl3 = _whirling_report(dF, N, N_check, c, own, own_c)
+        o, oc, _ = _whirling_report(dF, N, N_check, c, own, own_c)
+        return o, oc, own, own_c
+    o = orbit_at(kind, dF, G, N, n_t, c, progress=progress)
+    # the check is computed from its own seed, not from o re-interpolated: the amplitude is
+    # fixed only weakly (the slow saturation against stiff bending), so a check started inside
+    # o's rounding valley would understate the error
+    oc = orbit_at(kind, dF, G, N_check, n_t_check, c)
+    return o, oc, own, own_c
+
+
+def _worst(obs, obs_c):
+    keys = ("semi_major", "max_abs_x", "frequency")
+    return max(abs(obs[k] - obs_c[k]) / abs(obs[k]) for k in keys if obs[k])
+
+
+def orbit_report(kind, dF, G, N=24, n_t=16, c=0.5, N_check=None, n_t_check=None, k=10,
+                 progress=None, tol=LADDER_TOL):
+    """The orbit of ``kind`` at (dF, G) with Floquet multipliers, each number with an error estimate.
+
+    The resolution is raised until the answer is stable: the orbit at (N, n_t) is compared with
+    (N_check, n_t_check) (defaults N + 4, n_t + 8), and while the main observables (semi-major
+    axis, max |x_tip|, frequency) differ by more than ``tol`` relative, both are raised by
+    (4, 8), at most LADDER_RUNGS times.  Returns a JSON-ready dict: the observables of the last
+    pair's first orbit and their differences from its second (the error estimate), the ladder,
+    the Floquet exponents and multipliers in the whole space (and, for the planar kinds,
+    within the xz plane), which are trivial (symmetry), the stability verdicts with their
+    margins, and the own Fc, omega of each resolution.  Circular whirling is solved in the
+    rotating frame (exact in time: n_t plays no part).
+    """
+    N_check = N + LADDER_STEP[0] if N_check is None else N_check
+    n_t_check = n_t + LADDER_STEP[1] if n_t_check is None else n_t_check
+    ladder = []
+    for rung in range(LADDER_RUNGS + 1):
+        o, oc, own, own_c = _pair(kind, dF, G, N, n_t, N_check, n_t_check, c, progress)
+        obs, full = _observables(o)
+        obs_c, _ = _observables(oc)
+        worst = _worst(obs, obs_c)
+        ladder.append({"N": N, "n_t": None if kind == "whirling" else n_t, "N_check": N_check,
+                       "n_t_check": None if kind == "whirling" else n_t_check,
+                       "relative_difference": worst})
+        if worst <= tol or rung == LADDER_RUNGS:
+            break
+        N, n_t = N_check, n_t_check
+        N_check, n_t_check = N + LADDER_STEP[0], n_t + LADDER_STEP[1]
+    planar = {}
+    if kind == "whirling":
+        fl3 = _whirling_report(dF, N, N_check, c, own, own_c)[2]
         n_t = n_t_check = None
+    elif o.block == "in":
+        planar = _floquet_json(*_floquet_pair(o, oc, k))
+        fl3 = _floquet_pair(_in_space(o), _in_space(oc), k)
     else:
-        o = orbit_at(kind, dF, G, N, n_t, c, progress=progress)
-        # the check is computed from its own seed, not from o re-interpolated: the amplitude
-        # is fixed only weakly (by the slow saturation against stiff bending), so Newton's
-        # rounding floor leaves a flat valley of ~1e-9 relative, and a check started inside
-        # o's part of it would not see that error
-        oc = orbit_at(kind, dF, G, N_check, n_t_check, c)
-        if o.block == "in":
-            planar = _floquet_json(*_floquet_pair(o, oc, k))
-            fl3 = _floquet_pair(_in_space(o), _in_space(oc), k)
-        else:
-            fl3 = _floquet_pair(o, oc, k)
-    obs, full = _observables(o)
-    obs_c, _ = _observables(oc)
+        fl3 = _floquet_pair(o, oc, k)
     err = {key: abs(obs[key] - obs_c[key]) for key in obs}
     floq = _floquet_json(*fl3)
     return {
         "kind": kind, "dF": dF, "G": G, "c": c, "force": o.force,
         "full_model": {"Fc": own[0], "omega": own[1], "Fc_check": own_c[0]},
         "resolution": {"N": N, "n_t": n_t, "N_check": N_check, "n_t_check": n_t_check,
-                       "newton_iterations": o.iterations},
+                       "newton_iterations": o.iterations, "ladder": ladder,
+                       "converged": ladder[-1]["relative_difference"] <= tol, "tol": tol},
         "observables": obs, "errors": err,
         "nu": o.Omega - own[1], "nu_error": abs((o.Omega - own[1]) - (oc.Omega - own_c[1])),
         "A": full["A"], "X0": full["X0"],

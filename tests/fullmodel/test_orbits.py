@@ -118,12 +118,21 @@ def test_beating_is_unstable_in_space_and_stable_in_its_plane(own):
 
 def test_orbit_report_whirling_against_the_secant_reference():
     from fullmodel.runs import exact_whirling, own_scales
-    r = periodic.orbit_report("whirling", DF, 0.0, N=N, N_check=N + 4)
+    r = periodic.orbit_report("whirling", DF, 0.0, N=N, N_check=N + 4, tol=1.0)   # no ladder
     rho, nu = exact_whirling(N, DF, own_scales(N, C), C)
     assert abs(r["observables"]["radius_mean"] - rho) < 1e-10 * rho
     assert abs(r["nu"] - nu) < 1e-8
     assert r["errors"]["radius_mean"] < 1e-5 * rho      # N = 16 against 20: a few digits less
     assert r["stability"] == "stable"
+
+
+def test_the_resolution_ladder_climbs_until_the_answer_is_stable():
+    r = periodic.orbit_report("whirling", DF, 0.0, N=N)
+    ladder = r["resolution"]["ladder"]
+    assert ladder[0]["relative_difference"] > 1e-8          # N = 16 against 20: not yet
+    assert r["resolution"]["converged"] and ladder[-1]["relative_difference"] <= 1e-8
+    assert r["resolution"]["N"] == ladder[-1]["N"] > N
+    assert r["errors"]["radius_mean"] <= 1e-8 * r["observables"]["radius_mean"]
 
 
 def test_kinds_refuse_the_wrong_shear():
