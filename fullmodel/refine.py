@@ -213,7 +213,9 @@ def refine(u, ut, dF, G, N, c, force, Omega, amp_floor, cfg, n_t=N_T, check=True
     omega = threshold_G0(N, c)[1]
     d = {"state": state, "sense": sense, "converged": True,
          "method": "orbit Newton (Fourier collocation in time, period unknown) from the run's "
-                   "last period", "newton_iterations": o.iterations,
+                   "last period" + ("; the xz problem (a planar run): stability within the "
+                                    "plane" if planar else ""),
+         "newton_iterations": o.iterations,
          "observables": {k: obs[k] for k in OBSERVABLES}, "A": obs["A"], "X0": obs["X0"],
          "nu": o.Omega - omega, "full_model": {"Fc": force - dF, "omega": omega}}
     from .periodic import verdict

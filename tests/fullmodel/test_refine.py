@@ -113,3 +113,13 @@ def test_run_refine_bad_input_one_line_exit_2(capsys, argv):
     assert cli.main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("fullmodel: error:")
+
+
+def test_planar_run_refines_in_the_xz_block():
+    cfg = _cheap(t_end=3.0, planar=True)
+    r = runs.run(DF, 1.0, cfg, keep_orbit=True)
+    assert not r["verdict"]["settled"]
+    d = refine.refine_run(r, cfg)
+    assert d["state"] == "longitudinal beating" and d["orbit"].block == "in"
+    assert "stability within the plane" in d["method"]
+    assert d["observables"]["max_abs_y"] == 0.0
