@@ -10,5 +10,11 @@ Shares no code with the pipeline (derivation, numerics, codegen, dynamics).  Mod
 * ``normalform``   alpha, beta by a Poincare-Lindstedt expansion of the discretised DAE;
 * ``whirling``     exact circular whirling (rotating-frame steady state): an independent check of beta;
 * ``coefficients`` all coefficients with error estimates;  ``thresholds`` exact Hopf curves;
-* ``figures``, ``cli``, ``commands``: figure and command line (``python -m fullmodel``).
+* ``timestep``, ``compiled`` Radau IIA (numpy reference, and the compiled residual and solves);
+  ``runs``, ``readout``, ``report``, ``sweep``, ``validity``: runs in time, sweeps, the map;
+* ``orbits``       periodic orbits by Newton on a Fourier collocation in time, Floquet (Hill);
+* ``periodic``     the paper's periodic states by kind, seeds, continuation to G, error ladder;
+* ``branches``     pseudo-arclength branches in G with stability and special points;
+* ``figures``, ``cli``, ``commands``, ``cli_time``, ``cli_orbit``: figures and the command line
+  (``python -m fullmodel``).
 """
