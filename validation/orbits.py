@@ -110,6 +110,14 @@ def ae_diagram(c, dF, G_max, n=161, G_min_fraction=0.02) -> dict:
     return out
 
 
+def _kind_of(p):
+    """The amplitude equation's stability kinds for a full-model point: 'planar' is unstable in
+    space but stable within its plane (the paper's dash-dotted lines)."""
+    if p["stability"] == "unstable" and p.get("stability_in_plane") == "stable":
+        return "planar"
+    return p["stability"]
+
+
 def diagram_data(full: dict, c, dF, G_max) -> dict:
     """Both diagrams and both sets of switch values (JSON-ready)."""
     from fullmodel.branches import switch_values
@@ -123,7 +131,7 @@ def diagram_data(full: dict, c, dF, G_max) -> dict:
             pts[name] = [{k: p[k] for k in ("G", "semi_major", "semi_minor", "eccentricity",
                                             "angle_deg", "stability") if k in p}
                          | {"nu": p["Omega"] - br["omega"],
-                            "stability_in_plane": p.get("stability_in_plane")}
+                            "stability": _kind_of(p)}
                          for p in br["points"]]
     return {"dF": dF, "G_max": G_max,
             "meaning": "semi-axes of the first-harmonic tip ellipse (the amplitude equation's A); "
