@@ -92,6 +92,17 @@ def _line(e) -> str:
             f"(amplitude equation: {e['predicted']}){how}")
 
 
+def _json_file(name, option):
+    """(path, document) of a JSON file that a subcommand rewrites in place (checked as an output
+    file; not JSON: one line, exit 2)."""
+    from pathlib import Path
+    path = Path(clikit.check_out_file(str(name), option))
+    try:
+        return path, json.loads(path.read_text())
+    except ValueError as exc:
+        raise UsageError(f"{path}: not JSON ({exc})") from None
+
+
 @APP.subcommand("convert-map", "convert a validity map data file to the current schema "
                 "(predicted states from the pipeline, thresholds added), in place")
 def _convert(parser):
@@ -99,14 +110,8 @@ def _convert(parser):
                         help="map data file (e.g. figures/fullmodel_validity.json)")
 
     def handler(args):
-        from pathlib import Path
-
         from . import validity
-        path = Path(clikit.check_out_file(str(args.file), "FILE"))
-        try:
-            doc = json.loads(path.read_text())
-        except ValueError as exc:
-            raise UsageError(f"{path}: not JSON ({exc})") from None
+        path, doc = _json_file(args.file, "FILE")
         try:
             new, changes = validity.convert(doc)
         except ValueError as exc:
@@ -152,17 +157,11 @@ def _refine_map(parser):
                         help="resolve again the points that already have a refined state")
 
     def handler(args):
-        from pathlib import Path
-
         from fullmodel import sweep as fs
         from fullmodel import validity as fv
 
         from . import refine
-        path = Path(clikit.check_out_file(str(args.map_data), "--map-data"))
-        try:
-            doc = json.loads(path.read_text())
-        except ValueError as exc:
-            raise UsageError(f"{path}: not JSON ({exc})") from None
+        path, doc = _json_file(args.map_data, "--map-data")
         if doc.get("schema") != fv.MAP_SCHEMA or not isinstance(doc.get("runs"), list):
             raise UsageError(f"{path}: not validity map data of schema {fv.MAP_SCHEMA} (an older "
                              "schema: python -m validation convert-map FILE)")
