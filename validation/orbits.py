@@ -131,7 +131,9 @@ def diagram_data(full: dict, c, dF, G_max) -> dict:
             pts[name] = [{k: p[k] for k in ("G", "semi_major", "semi_minor", "eccentricity",
                                             "angle_deg", "stability") if k in p}
                          | {"nu": p["Omega"] - br["omega"],
-                            "stability": _kind_of(p)}
+                            "stability": _kind_of(p),
+                            # a circle has no major axis (its computed angle is rounding's)
+                            "angle_deg": p["angle_deg"] if p["eccentricity"] > 1e-4 else None}
                          for p in br["points"]]
     return {"dF": dF, "G_max": G_max,
             "meaning": "semi-axes of the first-harmonic tip ellipse (the amplitude equation's A); "
@@ -162,6 +164,7 @@ def _segments(points, key):
         segs.append(cur)
     def value(q):
         v = q.get(key, math.nan)
+        v = math.nan if v is None else v
         # a line's direction is defined modulo 180 degrees: -90 and 90 are the same (transverse)
         return v + 180.0 if key == "angle_deg" and v is not None and v <= -89.5 else v
     return [(s[-1]["stability"], [q["G"] for q in s], [value(q) for q in s]) for s in segs]
