@@ -56,27 +56,43 @@ def _cpu(fn):
     return out, time.process_time() - t
 
 
-def whirling_against_run(dF=0.2, N=16, t_end=60.0):
+def whirling_against_run(dF=0.2, N=16, t_end=60.0, eight=True):
     """CPU of circular whirling by Newton (rotating frame, with its check at N + 4) against a run
-    from the generic start to its settled state, both at N from scratch."""
+    from the generic start to its settled state, both at N from scratch and to the run's
+    accuracy: the run settles to 1e-4 relative (RunConfig.settle_tol), so the orbit's ladder
+    stops at 1e-4 too (its error estimate, reported, is smaller)."""
     from fullmodel import periodic, runs
     _fresh()
-    rep, t_orbit = _cpu(lambda: periodic.orbit_report("whirling", dF, 0.0, N=N))
-    _fresh()
     cfg = runs.RunConfig(N=N, linear_answer=False, t_end=t_end)
+    rep, t_orbit = _cpu(lambda: periodic.orbit_report("whirling", dF, 0.0, N=N,
+                                                      tol=cfg.settle_tol))
+    _fresh()
     res, t_run = _cpu(lambda: runs.run(dF, 0.0, cfg))
     rho = rep["observables"]["radius_mean"]
     digits = -math.log10(max(rep["errors"]["radius_mean"], 1e-16) / rho)
     v = res["verdict"]
     ratio = t_orbit / t_run
     text = (f"Circular whirling at dF = {dF:g}, G = 0, N = {N}: Newton in the rotating frame with "
-            f"its check at N = {N + 4}: {t_orbit:.2f} CPU s, radius {rho:.10g} (error estimate "
+            f"its check at N = {N + 4} (ladder to {cfg.settle_tol:g}, the run's settling "
+            f"tolerance): {t_orbit:.2f} CPU s, radius {rho:.10g} (error estimate "
             f"{rep['errors']['radius_mean']:.1e}: {digits:.1f} digits).  Time-stepped run from the "
             f"generic start (Radau IIA, {cfg.steps_per_period} steps per period) to its verdict "
             f"'{v['state']}' (settled: {v['settled']}) at t = {res['t_final']:.3g}: {t_run:.2f} CPU s.  "
             f"Ratio orbit / run: **{ratio:.3f}** (target <= {TARGET_RATIO:g}).")
-    rows = [_row(f"whirling orbit / settled time-stepped run, CPU, dF = {dF:g}, N = {N}",
-                 f"{ratio:.3f}", f"<= {TARGET_RATIO:g}", ratio <= TARGET_RATIO)]
+    if not eight:                   # the smoke run: the path above is what it checks
+        return [_row("whirling orbit / settled run (smoke)", f"{ratio:.3f}")], text
+    _fresh()
+    rep8, t8 = _cpu(lambda: periodic.orbit_report("whirling", dF, 0.0, N=N + 8))
+    digits8 = -math.log10(max(rep8["errors"]["radius_mean"], 1e-16) / rho)
+    ratio8 = t8 / t_run
+    text += (f"  The orbit to 8 digits instead (N = {rep8['resolution']['N']} against "
+             f"{rep8['resolution']['N_check']}, {digits8:.1f} digits): {t8:.2f} CPU s, "
+             f"**{ratio8:.3f}** of the run.")
+    rows = [_row(f"whirling orbit / settled time-stepped run, CPU, dF = {dF:g}, both N = {N} "
+                 "(the orbit to the run's settling tolerance)", f"{ratio:.3f}",
+                 f"<= {TARGET_RATIO:g}", ratio <= TARGET_RATIO),
+            _row(f"whirling orbit to 8 digits (N = {N + 8}) / the run at N = {N}, CPU",
+                 f"{ratio8:.3f}", f"<= {TARGET_RATIO:g}", ratio8 <= TARGET_RATIO and digits8 >= 8)]
     return rows, text
 
 
@@ -111,12 +127,14 @@ def work_precision(dFs=(0.2, 1.0), n_ts=(8, 12, 16, 24), N=24, ref=(28, 32)):
 
 
 def reports(cases=(("whirling", 0.2, 0.0), ("beating", 0.2, 0.0), ("elliptical", 0.1, 2.0),
-                   ("longitudinal", 0.1, 2.0), ("transverse", 0.1, 5.0)), N=24, n_t=16):
+                   ("longitudinal", 0.1, 2.0), ("transverse", 0.1, 5.0)), N=24, n_t=16,
+            tol=None):
     from fullmodel import periodic
     rows, summary = [], []
     for kind, dF, G in cases:
         _fresh()
-        rep, t = _cpu(lambda: periodic.orbit_report(kind, dF, G, N=N, n_t=n_t))
+        kw = {} if tol is None else {"tol": tol}
+        rep, t = _cpu(lambda: periodic.orbit_report(kind, dF, G, N=N, n_t=n_t, **kw))
         key = "max_abs_x" if kind in ("beating", "longitudinal") else "semi_major"
         val, err = rep["observables"][key], rep["errors"][key]
         digits = -math.log10(max(err, 1e-16) / abs(val))
@@ -148,20 +166,22 @@ def floquet_methods(dF=0.2, N=24, n_t=16):
             + ", ".join(f"{z.real:.6f}{z.imag:+.6f}i" for z in a) + ".")
 
 
-def one_branch(dF=0.1, G_max=8.0, N=24, n_t=16):
+def one_branch(dF=0.1, G_max=8.0, N=24, n_t=16, max_points=120):
     from fullmodel import branches
-    br, t = _cpu(lambda: branches.orbit_branch("longitudinal", dF, G_max, N, n_t, 0.5))
+    br, t = _cpu(lambda: branches.orbit_branch("longitudinal", dF, G_max, N, n_t, 0.5,
+                                               max_points=max_points))
     return (f"Longitudinal beating at dF = {dF:g} from G = 0 (pseudo-arclength, Floquet at every "
             f"point, N = {N}, n_t = {n_t}): {len(br['points'])} points to G = "
             f"{br['points'][-1]['G']:.6g} in {t:.1f} CPU s ({t / len(br['points']):.2f} s per "
             f"point); stopped: {br['stopped']}.")
 
 
-SMOKE = {"whirling_against_run": {"dF": 1.0, "N": 12, "t_end": 1.7}, "whirling_to_8_digits": {"N": 12},
+SMOKE = {"whirling_against_run": {"dF": 1.0, "N": 12, "t_end": 1.7, "eight": False}, "whirling_to_8_digits": {"N": 12},
          "work_precision": {"dFs": (0.2,), "n_ts": (8,), "N": 12, "ref": (12, 12)},
-         "reports": {"cases": (("whirling", 0.2, 0.0), ("beating", 0.2, 0.0)), "N": 12, "n_t": 8},
+         "reports": {"cases": (("whirling", 0.2, 0.0), ("beating", 0.2, 0.0)), "N": 12, "n_t": 8,
+                     "tol": 1.0},
          "floquet_methods": {"N": 12, "n_t": 8},
-         "one_branch": {"G_max": 0.5, "N": 12, "n_t": 8}}
+         "one_branch": {"G_max": 0.2, "N": 12, "n_t": 8, "max_points": 4}}
 
 
 def _sized(fn):

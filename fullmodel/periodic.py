@@ -213,40 +213,19 @@ def _in_space(o):
     return orbits.Orbit(o.N, o.n_t, o.force, o.G, o.c, "all", o.U, o.Omega, o.iterations, o.step)
 
 
-def _whirling_report(dF, N, N_check, c, own, own_c):
-    """Circular whirling from the rotating-frame problem: exact in time, Floquet from its eigenvalues."""
-    out = []
-    for n, (Fc, omega) in ((N, own), (N_check, own_c)):
-        u, Om, F = rotating_seed(dF, n, c, (Fc, omega))
-        fl = orbits.rotating_floquet(n, F, c, u, Om)
-        U, Omega = orbits.sample_rotating(u, Om, 8)
-        o = orbits.Orbit(n, 8, F, 0.0, c, "all", U, Omega)
-        out.append((o, fl))
-    (o, fl), (oc, flc) = out
-    err = np.array([float(np.min(np.abs(flc.exponents - mu))) for mu in fl.exponents])
-    free = ~fl.trivial
-    return o, oc, (fl, err, float(err[free].max()) if free.any() else 0.0)
+def _whirling_level(dF, N, c, own):
+    """Circular whirling from the rotating-frame problem (exact in time): the orbit sampled at 8
+    points and its Floquet exponents from the rotating frame's eigenvalues."""
+    u, Om, F = rotating_seed(dF, N, c, own)
+    fl = orbits.rotating_floquet(N, F, c, u, Om)
+    U, Omega = orbits.sample_rotating(u, Om, 8)
+    return orbits.Orbit(N, 8, F, 0.0, c, "all", U, Omega), fl
 
 
 #: relative agreement of the main observables between two resolutions at which the ladder stops
 LADDER_TOL = 1e-8
 #: (N, n_t) steps of the ladder and how many rungs it may climb
 LADDER_STEP, LADDER_RUNGS = (4, 8), 3
-
-
-def _pair(kind, dF, G, N, n_t, N_check, n_t_check, c, progress):
-    own, own_c = threshold_G0(N, c)[:2], threshold_G0(N_check, c)[:2]
-    if kind == "whirling":
-        if G != 0:
-            raise ValueError("whirling is a G = 0 state; at G > 0 use elliptical")
-        o, oc, _ = _whirling_report(dF, N, N_check, c, own, own_c)
-        return o, oc, own, own_c
-    o = orbit_at(kind, dF, G, N, n_t, c, progress=progress)
-    # the check is computed from its own seed, not from o re-interpolated: the amplitude is
-    # fixed only weakly (the slow saturation against stiff bending), so a check started inside
-    # o's rounding valley would understate the error
-    oc = orbit_at(kind, dF, G, N_check, n_t_check, c)
-    return o, oc, own, own_c
 
 
 def _worst(obs, obs_c):
@@ -270,9 +249,29 @@ def orbit_report(kind, dF, G, N=24, n_t=16, c=0.5, N_check=None, n_t_check=None,
     """
     N_check = N + LADDER_STEP[0] if N_check is None else N_check
     n_t_check = n_t + LADDER_STEP[1] if n_t_check is None else n_t_check
+    if kind == "whirling" and G != 0:
+        raise ValueError("whirling is a G = 0 state; at G > 0 use elliptical")
+    levels = {}            # (N, n_t) -> (orbit, own Fc and omega, rotating-frame Floquet or None)
+
+    def level(n, m, progress=None):
+        # each resolution is solved once: a rung's check is the next rung's orbit.  The check
+        # is computed from its own seed, not from the coarser orbit re-interpolated: the
+        # amplitude is fixed only weakly (slow saturation against stiff bending), so a check
+        # started inside that orbit's rounding valley would understate the error
+        key = (n, None if kind == "whirling" else m)
+        if key not in levels:
+            own_n = threshold_G0(n, c)[:2]
+            if kind == "whirling":
+                o_n, fl_n = _whirling_level(dF, n, c, own_n)
+                levels[key] = (o_n, own_n, fl_n)
+            else:
+                levels[key] = (orbit_at(kind, dF, G, n, m, c, progress=progress), own_n, None)
+        return levels[key]
+
     ladder = []
     for rung in range(LADDER_RUNGS + 1):
-        o, oc, own, own_c = _pair(kind, dF, G, N, n_t, N_check, n_t_check, c, progress)
+        o, own, fl_o = level(N, n_t, progress)
+        oc, own_c, fl_c = level(N_check, n_t_check)
         obs, full = _observables(o)
         obs_c, _ = _observables(oc)
         worst = _worst(obs, obs_c)
@@ -285,7 +284,9 @@ def orbit_report(kind, dF, G, N=24, n_t=16, c=0.5, N_check=None, n_t_check=None,
         N_check, n_t_check = N + LADDER_STEP[0], n_t + LADDER_STEP[1]
     planar = {}
     if kind == "whirling":
-        fl3 = _whirling_report(dF, N, N_check, c, own, own_c)[2]
+        err_w = np.array([float(np.min(np.abs(fl_c.exponents - mu))) for mu in fl_o.exponents])
+        free = ~fl_o.trivial
+        fl3 = (fl_o, err_w, float(err_w[free].max()) if free.any() else 0.0)
         n_t = n_t_check = None
     elif o.block == "in":
         planar = _floquet_json(*_floquet_pair(o, oc, k))
