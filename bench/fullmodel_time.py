@@ -96,9 +96,9 @@ def _g2(x):
 def stepper_run(N, spp, t_end, options):
     """The time-stepper alone (no run around it) from the exact whirl at resolution N for t_end:
     CPU s of the integration per unit time, and the time errors of the radius and of nu against
-    that whirl.  The stepper is built as ``runs.run`` builds it (``compiled.make_stepper`` with
-    the run's weights), ``options`` the RunConfig fields that choose it."""
-    from fullmodel import compiled, timestep
+    that whirl.  The stepper is the one ``runs.run`` builds (``runs.run_stepper``), ``options``
+    the RunConfig fields that choose it."""
+    from fullmodel import timestep
     own = runs.own_scales(N)
     rho_ex, nu_ex = runs.exact_whirling(N, DF, own)
     lam, vx, vy = runs.linear_modes(N, own.Fc, own.omega)
@@ -107,10 +107,7 @@ def stepper_run(N, spp, t_end, options):
     ut = Om * (whirling.rotation_matrix(N) @ u)
     cfg = runs.RunConfig(N=N, steps_per_period=spp, **options)
     h = 2 * math.pi / own.omega / spp
-    res, jac = runs._problem(F, 0.0, cfg.c, N, None)
-    st = compiled.make_stepper(cfg.stepper, N, F, 0.0, cfg.c, None, res, jac, h,
-                               newton_tol=cfg.newton_tol, weights=runs._weights(N, None),
-                               jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
+    st, _ = runs.run_stepper(N, F, 0.0, cfg, h)
     tip = np.array([N, 2 * N + 1])           # r_x(1), r_y(1) in the state layout
     ts, X = [], []
 

@@ -360,24 +360,31 @@ def starting_amplitude(cfg: RunConfig, a_scale: float, given=None) -> np.ndarray
 HIST_WINDOWS = 4      # windows of the settling test (5 demodulated windows)
 
 
+def run_stepper(N: int, force: float, G: float, cfg: RunConfig, h: float):
+    """(stepper, idx): the run's Radau IIA stepper of step h (cfg's stepper, Newton tolerance and
+    Jacobian policy) for the problem at (force, G), and the xz block's indices when cfg.planar
+    (None: the whole space), typed once for :func:`_settle` and :func:`sample_states`."""
+    from .compiled import make_stepper
+    idx = planar_restriction(N) if cfg.planar else None
+    res, jac = _problem(force, G, cfg.c, N, idx)
+    stepper = make_stepper(cfg.stepper, N, force, G, cfg.c, idx, res, jac, h,
+                           newton_tol=cfg.newton_tol, weights=_weights(N, idx),
+                           jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
+    return stepper, idx
+
+
 def _settle(u0, ut0, N, spp, force, G, cfg, omega, amp_floor, nus, t_end):
     """Integrate from (u0, ut0) (full-size) until the tip orbit has settled or t_end.
 
     Returns a dict: verdict (readout.Verdict), t, X (tip x, y), history, X_steady of the last
     windows, |t| drift, stepper stats, final full-size (u, u_t).
     """
-    c = cfg.c
-    idx = planar_restriction(N) if cfg.planar else None
-    res, jac = _problem(force, G, c, N, idx)
-    if idx is not None:
-        u0, ut0 = u0[idx], ut0[idx]
     period = 2 * math.pi / omega
     h = period / spp
     n_steps = int(math.ceil(t_end / h))
-    from .compiled import make_stepper
-    stepper = make_stepper(cfg.stepper, N, force, G, c, idx, res, jac, h,
-                           newton_tol=cfg.newton_tol, weights=_weights(N, idx),
-                           jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
+    stepper, idx = run_stepper(N, force, G, cfg, h)
+    if idx is not None:
+        u0, ut0 = u0[idx], ut0[idx]
     n_f = model.state_size(N)
     tip_ix = _tip_indices(N, idx)
     ts, tips = [], []
@@ -435,15 +442,10 @@ def sample_states(u, ut, N: int, force: float, G: float, cfg: RunConfig, h: floa
     Returns (states, ut_end): the full-size states every ``every`` steps, the first being u
     (``refine`` samples one more period of a run so).
     """
-    idx = planar_restriction(N) if cfg.planar else None
-    res, jac = _problem(force, G, cfg.c, N, idx)
+    stepper, idx = run_stepper(N, force, G, cfg, h)
     u0, ut0 = np.asarray(u, float), np.asarray(ut, float)
     if idx is not None:
         u0, ut0 = u0[idx], ut0[idx]
-    from .compiled import make_stepper
-    stepper = make_stepper(cfg.stepper, N, force, G, cfg.c, idx, res, jac, h,
-                           newton_tol=cfg.newton_tol, weights=_weights(N, idx),
-                           jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
     n_f = model.state_size(N)
     states = []
 
