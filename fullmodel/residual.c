@@ -524,28 +524,21 @@ static void NAME(const fm_factor *F, const T *b, T *x, T *work)                 
         xt[j] = xj;                                                                           \
         for (int i = 0; i < j; i++) xt[i] -= Uj[i] * xj;                                      \
     }                                                                                         \
-    /* y_1 = b_1 - A_12 x_t (A_12 = P_rt, P_Ft, P_Mt: pointwise) */                            \
-    for (int a = 0; a < kr; a++)                                                              \
-        for (int i = 0; i < n; i++) {                                                         \
-            T acc = br[a * n + i];                                                            \
-            for (int c = 0; c < kt; c++)                                                      \
-                acc -= PW(F->P, g->cr[a], g->ct[c], i, n) * xt[c * n + i];                    \
-            yr[a * n + i] = acc;                                                              \
-        }                                                                                     \
-    for (int a = 0; a < kF; a++)                                                              \
-        for (int i = 0; i < n; i++) {                                                         \
-            T acc = bF[a * n + i];                                                            \
-            for (int c = 0; c < kt; c++)                                                      \
-                acc -= PW(F->P, g->cF[a], g->ct[c], i, n) * xt[c * n + i];                    \
-            yF[a * n + i] = acc;                                                              \
-        }                                                                                     \
-    for (int a = 0; a < kM; a++)                                                              \
-        for (int i = 0; i < n; i++) {                                                         \
-            T acc = bM[a * n + i];                                                            \
-            for (int c = 0; c < kt; c++)                                                      \
-                acc -= PW(F->P, g->cM[a], g->ct[c], i, n) * xt[c * n + i];                    \
-            yM[a * n + i] = acc;                                                              \
-        }                                                                                     \
+    /* y_1 = b_1 - A_12 x_t (A_12 = P_rt, P_Ft, P_Mt: pointwise), one loop per field group */ \
+    {                                                                                         \
+        const T *bs[3] = {br, bF, bM};                                                        \
+        T *ys[3] = {yr, yF, yM};                                                              \
+        const int *cs[3] = {g->cr, g->cF, g->cM};                                             \
+        const int ks[3] = {kr, kF, kM};                                                       \
+        for (int grp = 0; grp < 3; grp++)                                                     \
+            for (int a = 0; a < ks[grp]; a++)                                                 \
+                for (int i = 0; i < n; i++) {                                                 \
+                    T acc = bs[grp][a * n + i];                                               \
+                    for (int c = 0; c < kt; c++)                                              \
+                        acc -= PW(F->P, cs[grp][a], g->ct[c], i, n) * xt[c * n + i];          \
+                    ys[grp][a * n + i] = acc;                                                 \
+                }                                                                             \
+    }                                                                                         \
     NAME##_sub(F, yr, yF, yM, xr, xF, xM, v);                                                 \
 }
 
