@@ -167,7 +167,7 @@ def _tangent(o, ix, t_prev, w):
     C[0, :n] = ref
     C[1] = w * t_prev
     rhs_top = np.zeros(n)
-    x, y = orbits._bordered_solve(lu, Bc, C[:, :n], C[:, n:], rhs_top, np.array([0.0, 1.0]))
+    x, y = orbits.bordered_solve(lu, Bc, C[:, :n], C[:, n:], rhs_top, np.array([0.0, 1.0]))
     t = np.concatenate([x, y])
     t /= math.sqrt(float(t @ (w * t)))
     return t if t @ (w * t_prev) >= 0 else -t
@@ -186,7 +186,7 @@ def _corrector(Y0, t, template, ix, w, tol=1e-11, maxiter=8):
         C[1] = w * t
         # phase: sum_j (D U_ref)_j . (U_j - U_ref_j) = 0 (U_ref the previous point)
         phase = -float(ref @ (Y[:n] - _unknowns(template, ix)[:n]))
-        x, y = orbits._bordered_solve(lu, Bc, C[:, :n], C[:, n:], -R,
+        x, y = orbits.bordered_solve(lu, Bc, C[:, :n], C[:, n:], -R,
                                       np.array([phase, -float((w * t) @ (Y - Y0))]))
         dY = np.concatenate([x, y])
         if not np.all(np.isfinite(dY)):
@@ -202,7 +202,7 @@ def _corrector(Y0, t, template, ix, w, tol=1e-11, maxiter=8):
 def _point(o, k=10):
     """A branch point's record: observables, Floquet (whole space, and in-plane for planar kinds)."""
     ob = orbits.tip_observables(o)
-    fl = orbits.floquet(periodic._in_space(o) if o.block == "in" else o, k=k)
+    fl = orbits.floquet(periodic.in_space(o) if o.block == "in" else o, k=k)
     row = {"G": o.G, "Omega": o.Omega, "semi_major": ob["semi_major"],
            "semi_minor": ob["semi_minor"], "eccentricity": ob["eccentricity"],
            "angle_deg": ob["angle_deg"], "max_abs_x": ob["max_abs_x"],
@@ -233,7 +233,7 @@ def crossing_G(kind, o_lo, o_hi, stages=2, n=7, shrink=1e-2):
         U = (1 - s) * o_lo.U + s * o_hi.U
         Om = (1 - s) * o_lo.Omega + s * o_hi.Omega
         o = orbits.solve_orbit(o_lo.N, o_lo.n_t, o_lo.force, g, o_lo.c, U, Om, block=o_lo.block)
-        fl = orbits.floquet(periodic._in_space(o) if o.block == "in" else o)
+        fl = orbits.floquet(periodic.in_space(o) if o.block == "in" else o)
         return o, fl.leading
 
     a, b = sorted((o_lo.G, o_hi.G))
@@ -289,7 +289,7 @@ def orbit_branch(kind, dF, G_max, N=24, n_t=16, c=0.5, ds=None, ds_max=None, max
         o = periodic.orbit_at(kind, dF, min(ds, G_max / 40), N, n_t, c)
     else:
         o = periodic.seed(kind, dF, N, n_t, c)
-    ix = orbits._indices(N, o.block)
+    ix = orbits.unknown_indices(N, o.block)
     w = _weights(n_t, len(ix))
     t = np.zeros(len(w))
     t[-1] = 1.0

@@ -46,7 +46,8 @@ from .steady import ConvergenceError
 from .whirling import rotation_matrix
 
 __all__ = ["Orbit", "solve_orbit", "floquet", "Floquet", "tip_observables", "sample_rotating",
-           "resample_orbit", "orbit_matrices", "tip_functional", "rotating_wave",
+           "resample_orbit", "orbit_matrices", "tip_functional", "rotating_wave", "OrbitLU",
+           "bordered_solve", "unknown_indices",
            "rotating_floquet"]
 
 
@@ -74,7 +75,8 @@ class Orbit:
         return 2 * np.pi / self.Omega
 
 
-def _indices(N, block):
+def unknown_indices(N, block):
+    """State indices of an orbit's unknowns: all of them, or one symmetry block's."""
     return np.arange(model.state_size(N)) if block == "all" else model.block_indices(N, block)
 
 
@@ -153,7 +155,7 @@ class OrbitLU:
         return Y.reshape(shape)
 
 
-def _bordered_solve(lu, B, C, Dm, rhs_top, rhs_bot):
+def bordered_solve(lu, B, C, Dm, rhs_top, rhs_bot):
     """Solve [[K, B], [C, Dm]] [x; y] = [rhs_top; rhs_bot] given a solver of K (block elimination)."""
     KB = lu.solve(B)
     Kr = lu.solve(rhs_top)
@@ -172,7 +174,7 @@ def solve_orbit(N, n_t, force, G, c, U0, Omega0, block="all", tol=1e-12, maxiter
     when the max-norm Newton step is below tol (1 + max |U|); raises ``steady.ConvergenceError``
     otherwise (or when the residual grows tenfold: Newton has left the orbit's basin).
     """
-    ix = _indices(N, block)
+    ix = unknown_indices(N, block)
     m = len(ix)
     U = np.array(U0, dtype=float)
     if block != "all":
@@ -197,7 +199,7 @@ def solve_orbit(N, n_t, force, G, c, U0, Omega0, block="all", tol=1e-12, maxiter
             Crows.append(np.asarray(w, float))
             rhs_bot.append(a - float(np.asarray(w) @ U[:, ix].reshape(-1)))
         Bm, Cm = np.stack(Bcols, axis=1), np.stack(Crows)
-        x, y = _bordered_solve(OrbitLU(Jus, Jts, Om), Bm, Cm, np.zeros((len(Crows),) * 2), -R,
+        x, y = bordered_solve(OrbitLU(Jus, Jts, Om), Bm, Cm, np.zeros((len(Crows),) * 2), -R,
                                np.array(rhs_bot))
         dX = np.concatenate([x, y])
         if not np.all(np.isfinite(dX)):
@@ -224,7 +226,7 @@ def solve_orbit(N, n_t, force, G, c, U0, Omega0, block="all", tol=1e-12, maxiter
 
 def tip_functional(N, n_t, block, component=0, harmonic="cos"):
     """w with w . U = Re X_1 (cos) of the tip's x (component 0) or y (1): X = X_0 + X_1 e^(i tau) + ..."""
-    ix = _indices(N, block)
+    ix = unknown_indices(N, block)
     n = N + 1
     pos = int(np.nonzero(ix == component * n + N)[0][0])
     tau = 2 * np.pi * np.arange(n_t) / n_t
@@ -341,7 +343,7 @@ def floquet(orbit: Orbit, k: int = 10, sigma: float = 0.05) -> Floquet:
     is a rotating wave, where they coincide), each the small exponent whose eigenvector lies
     nearest the generators' span (module docstring).
     """
-    ix = _indices(orbit.N, orbit.block)
+    ix = unknown_indices(orbit.N, orbit.block)
     U, Om = orbit.U, orbit.Omega
     _, K, _, M, (Jus, Jts) = orbit_matrices(U, Om, orbit.force, orbit.G, orbit.c, ix, dense=True)
     n = K.shape[0]

@@ -35,7 +35,7 @@ from .stability import threshold_G0
 from .steady import ConvergenceError, steady_state
 from .whirling import whirling_state
 
-__all__ = ["KINDS", "seed", "rotating_seed", "orbit_at", "orbit_report", "verdict"]
+__all__ = ["KINDS", "seed", "rotating_seed", "in_space", "orbit_at", "orbit_report", "verdict"]
 
 KINDS = ("whirling", "beating", "elliptical", "transverse", "longitudinal")
 BLOCK = {"whirling": "all", "beating": "in", "elliptical": "all", "transverse": "all",
@@ -208,7 +208,7 @@ def _floquet_json(fl, err, margin):
             "stability": verdict(fl, max(margin, 1e-9))}
 
 
-def _in_space(o):
+def in_space(o):
     """The same orbit seen in the whole space (its perturbations may leave the xz plane)."""
     return orbits.Orbit(o.N, o.n_t, o.force, o.G, o.c, "all", o.U, o.Omega, o.iterations, o.step)
 
@@ -290,7 +290,7 @@ def orbit_report(kind, dF, G, N=24, n_t=16, c=0.5, N_check=None, n_t_check=None,
         n_t = n_t_check = None
     elif o.block == "in":
         planar = _floquet_json(*_floquet_pair(o, oc, k))
-        fl3 = _floquet_pair(_in_space(o), _in_space(oc), k)
+        fl3 = _floquet_pair(in_space(o), in_space(oc), k)
     else:
         fl3 = _floquet_pair(o, oc, k)
     err = {key: abs(obs[key] - obs_c[key]) for key in obs}

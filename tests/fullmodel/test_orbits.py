@@ -110,7 +110,7 @@ def test_orbit_error_falls_spectrally_with_n_t(own):
 def test_beating_is_unstable_in_space_and_stable_in_its_plane(own):
     o = periodic.seed("beating", DF, N, 16, C, own)
     in_plane = orbits.floquet(o)
-    space = orbits.floquet(periodic._in_space(o))
+    space = orbits.floquet(periodic.in_space(o))
     assert in_plane.names.count("time shift") == 1 and in_plane.leading.real < 0
     assert sorted(n for n in space.names if n) == ["rotation", "time shift"]
     assert space.leading.real > 0.1           # the out-of-plane instability (paper Sec. 4)
