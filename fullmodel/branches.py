@@ -50,7 +50,7 @@ FLAT = 0.03
 
 # ------------------------------------------------------------------------------ steady branch
 
-def _rate(N, force, G, c, block, guess=None):
+def _rate(N, force, G, c, block):
     u = steady_state(N, force, G, c)
     J, B = pencil(u, force, G, c, block)
     lam = eigenvalues(J, B, k=4, ncomp=block_components(block))
@@ -176,7 +176,7 @@ def _tangent(o, ix, t_prev, w):
 def _corrector(Y0, t, template, ix, w, tol=1e-11, maxiter=8):
     """Newton on (orbit equations, phase, t . W (Y - Y0) = 0) from the prediction Y0."""
     Y = Y0.copy()
-    n_t, m = template.n_t, len(ix)
+    n_t = template.n_t
     for it in range(1, maxiter + 1):
         U, Om, G = _orbit_from(Y, template, ix)
         R, lu, Bc, ref = _linear_parts(U, Om, template.force, G, template.c, ix, template.U)
@@ -228,7 +228,7 @@ def crossing_G(kind, o_lo, o_hi, stages=2, n=7, shrink=1e-2):
     the next stage samples n points at +-(0.25..1) shrink * width around that root.  The
     interpolation error then falls like (shrink * width)^n.
     """
-    def solve(g, near):
+    def solve(g):
         s = (g - o_lo.G) / (o_hi.G - o_lo.G)
         U = (1 - s) * o_lo.U + s * o_hi.U
         Om = (1 - s) * o_lo.Omega + s * o_hi.Omega
@@ -243,7 +243,7 @@ def crossing_G(kind, o_lo, o_hi, stages=2, n=7, shrink=1e-2):
         G_pts, f_pts = [], []
         for g in np.sort(xs):
             try:
-                o, mu = solve(float(g), None)
+                o, mu = solve(float(g))
             except ConvergenceError:
                 continue              # too near the crossing: its point is simply left out
             G_pts.append(float(g))
