@@ -11,7 +11,9 @@ Parameters (names used in the data):
 
 * ``"F"``        the follower force (Fc at the threshold),
 * ``"lambda"``   the eigenvalue, modes e^(lambda t) (lambda = i omega at the threshold),
-* ``"lambda*"``  its complex conjugate.
+* ``"lambda*"``  its complex conjugate,
+* ``"s"``        the arclength (a coefficient with s in it is a variable coefficient: the
+  distributed follower load's base compression F (1 - s)).
 
 Problems:
 
@@ -27,6 +29,19 @@ Problems:
   what the derivation then reduces phi with.
 * :data:`DEFLECTION`  ell_c: ell'''' + F ell'' = s (eq. steady bvp, eq. lc problem),
   ell(0) = ell'(0) = ell''(1) = ell'''(1) = 0.
+
+The same three problems for a follower load of density F along the tangent and no tip force,
+where the straight filament's compression is a(s) = F (1 - s) instead of F
+(:data:`DISTRIBUTED_MODE`, :data:`DISTRIBUTED_ADJOINT`, :data:`DISTRIBUTED_DEFLECTION`):
+
+* varphi'''' + F (1 - s) varphi'' + lambda varphi = 0 with the same clamp and free-end conditions
+  (the load's -F t in the force balance cancels the a'(s) varphi' term of the shear force);
+* phi'''' + F (1 - s) phi'' - F phi' + lambda* phi = 0, phi'(0) = phi''(0) = phi(1) = 0,
+  phi'''(1) = 0 (the tip row phi'''(1) + a(1) phi'(1) = 0 with a(1) = 0): psi = conj(phi)'
+  solves the adjoint psi'''' + (a psi)'' + lambda* psi = 0 that the derivation derives;
+* ell'''' + F (1 - s) ell'' = s with the deflection's four conditions.
+
+:func:`linear_problems` gives the three of an actuation.
 
 >>> [str(bc) for bc in MODE.bcs]
 ['f(0) = 0', "f'(0) = 0", "f''(1) = 0", "f'''(1) = 0"]
@@ -45,11 +60,12 @@ __all__ = [
     "coefficient", "ONE", "ZERO", "F", "LAMBDA", "LAMBDA_CONJ", "value", "conjugate",
     "multiply", "add", "negate", "bc_value", "ode_residual_coefficient", "higher_derivative",
     "derivative_problem", "conjugate_problem", "with_bc", "particular_polynomial", "boundary_system",
-    "is_even", "clamp_orders", "tip_rows",
+    "is_even", "clamp_orders", "tip_rows", "S", "DISTRIBUTED_MODE", "DISTRIBUTED_ADJOINT",
+    "DISTRIBUTED_DEFLECTION", "linear_problems", "is_constant", "degree_in_s",
 ]
 
 #: the parameters a coefficient may depend on, and what conjugation does to them (F is real)
-_CONJ = {"F": "F", "lambda": "lambda*", "lambda*": "lambda"}
+_CONJ = {"F": "F", "lambda": "lambda*", "lambda*": "lambda", "s": "s"}
 
 
 @dataclass(frozen=True)
@@ -103,6 +119,21 @@ ONE = coefficient((1,))
 F = coefficient((1, "F"))
 LAMBDA = coefficient((1, "lambda"))
 LAMBDA_CONJ = coefficient((1, "lambda*"))
+S = coefficient((1, "s"))
+
+
+def is_constant(coef):
+    """True when the coefficient does not depend on the arclength s.
+
+    >>> is_constant(F), is_constant(coefficient((1, "F"), (-1, "F", "s")))
+    (True, False)
+    """
+    return all("s" not in names for _, names in coef.terms)
+
+
+def degree_in_s(coef):
+    """The degree of the coefficient as a polynomial in s (0 for a constant one)."""
+    return max((names.count("s") for _, names in coef.terms), default=0)
 
 
 def value(coef, env, number=None):
@@ -221,6 +252,51 @@ DEFLECTION = LinearProblem(
 
 #: every problem by name (the tree fields "varphi", "adjoint", "ell")
 PROBLEMS = {"varphi": MODE, "adjoint": ADJOINT, "ell": DEFLECTION}
+
+#: a(s) = F (1 - s): the compression of the straight filament under a distributed follower load
+_A_DISTRIBUTED = coefficient((1, "F"), (-1, "F", "s"))
+
+DISTRIBUTED_MODE = LinearProblem(
+    name="varphi", label="distributed mode",
+    ode=(LAMBDA, ZERO, _A_DISTRIBUTED, ZERO, ONE),
+    bcs=(_bc(0, 0), _bc(0, 1), _bc(1, 2), _bc(1, 3)),
+    normalisation=_bc(1, 0, 1),
+)
+
+DISTRIBUTED_ADJOINT = LinearProblem(
+    name="adjoint", label="distributed adjoint",
+    ode=(LAMBDA_CONJ, coefficient((-1, "F")), _A_DISTRIBUTED, ZERO, ONE),
+    bcs=(_bc(0, 1), _bc(0, 2), _bc(1, 0), _bc(1, 3)),
+    normalisation=_bc(0, 0, 1),
+)
+
+DISTRIBUTED_DEFLECTION = LinearProblem(
+    name="ell", label="distributed deflection",
+    ode=(ZERO, ZERO, _A_DISTRIBUTED, ZERO, ONE),
+    bcs=(_bc(0, 0), _bc(0, 1), _bc(1, 2), _bc(1, 3)),
+    source=(Fraction(0), Fraction(1)),
+)
+
+_BY_ACTUATION = {
+    "tip-follower-force": PROBLEMS,
+    "distributed-follower-load": {"varphi": DISTRIBUTED_MODE, "adjoint": DISTRIBUTED_ADJOINT,
+                                  "ell": DISTRIBUTED_DEFLECTION},
+}
+
+
+def linear_problems(kind="tip-follower-force"):
+    """{"varphi", "adjoint", "ell"} -> LinearProblem of an actuation kind (see
+    ``problem.problems.ACTUATION_KINDS``; a ``Problem`` or its ``Actuation`` also passes).
+
+    >>> str(linear_problems("distributed-follower-load")["varphi"].ode[2])
+    'F - F*s'
+    """
+    kind = getattr(getattr(kind, "actuation", kind), "kind", kind)
+    try:
+        return dict(_BY_ACTUATION[kind])
+    except KeyError:
+        raise ValueError(f"no linear problems for the actuation {kind!r} "
+                         f"(known: {', '.join(_BY_ACTUATION)})") from None
 
 
 def bc_value(bc, derivative, env, number=None):

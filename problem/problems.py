@@ -27,7 +27,7 @@ double precision), so each fact is typed once, here.
 >>> get("steady-shear").slug, [f.parameter for f in get("steady+oscillatory").flows]
 ('', ['G', 'Go'])
 >>> names()
-('steady-shear', 'shear-free', 'oscillatory-shear', 'steady+oscillatory')
+('steady-shear', 'shear-free', 'oscillatory-shear', 'steady+oscillatory', 'distributed-load')
 >>> {get("shear-free"): 1}[get("shear-free")]       # hashable: a cache key for every stage
 1
 """
@@ -37,7 +37,7 @@ from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
 __all__ = ["Flow", "Actuation", "DragLaw", "Problem", "STEADY_SHEAR", "OSCILLATORY_SHEAR",
-           "TIP_FORCE", "RESISTIVE_FORCE", "PROBLEMS", "DEFAULT", "get", "names", "register",
+           "TIP_FORCE", "DISTRIBUTED_LOAD", "ACTUATION_KINDS", "RESISTIVE_FORCE", "PROBLEMS", "DEFAULT", "get", "names", "register",
            "UnknownProblem"]
 
 
@@ -71,8 +71,12 @@ class Actuation:
     """How the filament is driven: its load parameter and its threshold.
 
     ``kind`` "tip-follower-force": F t at s = 1 (eq. bcs tip), F = Fc + eps chi (eq. chi def).
+    ``kind`` "distributed-follower-load": a compressive load of density F per unit length along
+    the local tangent, -F t in the force balance and no tip load, so the straight filament carries
+    the tension -F (1 - s) (its units are B/L^3: the total load is F B/L^2).
     ``parameter`` is the load's name (F), ``threshold`` its critical value's name (Fc),
-    ``offset`` the distance from onset the amplitude equation sees (dF = eps chi)."""
+    ``offset`` the distance from onset the amplitude equation sees (dF = eps chi).
+    ``meaning`` says in words what the parameter is (printed beside every value of it)."""
     kind: str = "tip-follower-force"
     parameter: str = "F"
     threshold: str = "Fc"
@@ -80,6 +84,15 @@ class Actuation:
     reduced: str = "chi"
     eps_power: Fraction = Fraction(1)
     units: str = "B/L^2"
+    meaning: str = "follower force at the tip"
+
+    def __post_init__(self):
+        if self.kind not in ACTUATION_KINDS:
+            raise ValueError(f"unknown actuation kind {self.kind!r} (known: {', '.join(ACTUATION_KINDS)})")
+
+
+#: the actuations a problem may have (each stage says which of them it has code for)
+ACTUATION_KINDS = ("tip-follower-force", "distributed-follower-load")
 
 
 @dataclass(frozen=True)
@@ -91,6 +104,9 @@ class DragLaw:
 
 
 TIP_FORCE = Actuation()
+#: a follower load of density F along the whole filament (units B/L^3), F = Fc + eps chi
+DISTRIBUTED_LOAD = Actuation(kind="distributed-follower-load", units="B/L^3",
+                             meaning="follower load per unit length along the tangent")
 RESISTIVE_FORCE = DragLaw()
 #: the paper's steady shear G z e_x, G = eps^(1/2) g (eq. g def)
 STEADY_SHEAR = Flow("steady-shear", "G", "g", Fraction(1, 2))
@@ -173,7 +189,7 @@ def get(name) -> Problem:
     >>> get("nonsense")
     Traceback (most recent call last):
     ...
-    problem.problems.UnknownProblem: unknown problem 'nonsense' (known: steady-shear, shear-free, oscillatory-shear, steady+oscillatory)
+    problem.problems.UnknownProblem: unknown problem 'nonsense' (known: steady-shear, shear-free, oscillatory-shear, steady+oscillatory, distributed-load)
     """
     if isinstance(name, Problem):
         return name
@@ -209,3 +225,9 @@ register(Problem(
     complex_parameters=_SHEAR_LAYOUT + ("kappa",), real_parameters=("dF", "G", "Go", "detuning"),
     slug="_steady_oscillatory",
     description="both flows: the paper's steady shear plus the oscillatory one (no kernel yet)"))
+register(Problem(
+    "distributed-load", flows=(STEADY_SHEAR,), actuation=DISTRIBUTED_LOAD,
+    complex_parameters=_SHEAR_LAYOUT, real_parameters=("dF", "G"),
+    kernels={"distributed_load": "", "distributed_load_planar": "A_y = 0"}, slug="_distributed_load",
+    description="follower load F per unit length along the tangent (no tip force; units B/L^3), "
+                "F = Fc + dF, steady shear G z e_x"))
