@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .model import TIP
 from .normalform import alpha_beta
 from .stability import shear_rate2, threshold_G0
 
@@ -50,24 +51,26 @@ class Estimate:
     method: str
 
 
-def raw_coefficients(c, N):
-    """{name: value} of :data:`NAMES` at drag anisotropy c and resolution N (no error estimate)."""
-    Fc, omega, gamma = threshold_G0(N, c)
-    xi_par = -shear_rate2(N, Fc, c, "in")[2]
-    xi_perp = -shear_rate2(N, Fc, c, "out")[2]
-    alpha, beta = alpha_beta(N, Fc, c)
+def raw_coefficients(c, N, actuation=TIP):
+    """{name: value} of :data:`NAMES` at drag anisotropy c and resolution N (no error estimate);
+    under the distributed load (``actuation``) Fc is the critical load density, gamma = d lambda/dF
+    per unit density."""
+    Fc, omega, gamma = threshold_G0(N, c, actuation=actuation)
+    xi_par = -shear_rate2(N, Fc, c, "in", actuation=actuation)[2]
+    xi_perp = -shear_rate2(N, Fc, c, "out", actuation=actuation)[2]
+    alpha, beta = alpha_beta(N, Fc, c, actuation)
     return {"Fc": Fc, "omega": omega, "gamma": complex(gamma), "xi_par": complex(xi_par),
             "xi_perp": complex(xi_perp), "alpha": complex(alpha), "beta": complex(beta)}
 
 
-def coefficients(c, N=32, N_check=24):
+def coefficients(c, N=32, N_check=24, actuation=TIP):
     """{name: Estimate}: values at N, errors from the difference with N_check (module docstring)."""
     if not 0 <= c < 1:
         raise ValueError("drag anisotropy c must lie in [0, 1)")
     if N_check >= N:
         raise ValueError("N_check must be smaller than N")
-    hi = raw_coefficients(c, N)
-    lo = raw_coefficients(c, N_check)
+    hi = raw_coefficients(c, N, actuation)
+    lo = raw_coefficients(c, N_check, actuation)
     out = {}
     for k in NAMES:
         err = max(abs(hi[k] - lo[k]), _FLOOR * abs(hi[k]))

@@ -13,7 +13,7 @@ import numpy as np
 from .cli import (MAX_N, MIN_N, Report, UsageError, bounded_float, bounded_floats, drag, resolution,
                   subcommand)
 from .coefficients import MEANING, NAMES, coefficients, significant
-from .model import FORCE_MAX, G_MAX_CONTINUATION, G_MAX_STEADY
+from .model import FORCE_MAX, G_MAX_CONTINUATION, G_MAX_STEADY, TIP
 from .setup import Unsupported, refusal, setup
 
 #: the problem every subcommand answers by default (``--scenario NAME``)
@@ -52,6 +52,15 @@ def _fmt_complex(z, err):
     im = significant(z.imag, err)
     sign = "" if im.startswith("-") else "+"
     return f"{significant(z.real, err)} {sign}{im}i"
+
+
+def _meanings(s):
+    """:data:`coefficients.MEANING` for problem ``s``: Fc named as its load (meaning, units)."""
+    out = dict(MEANING)
+    a = s.problem.actuation
+    out["Fc"] = (f"shear-free critical value of F, the {a.meaning} (units {a.units}); "
+                 "lambda = +- i omega there")
+    return out
 
 
 def problem_setup(args, command, G=()):
@@ -115,22 +124,23 @@ def _coefficients(parser):
         s = problem_setup(args, "coefficients")
         N = args.N
         Nc = _check_resolution(N)
-        est = coefficients(args.drag, N=N, N_check=Nc)
+        est = coefficients(args.drag, N=N, N_check=Nc, actuation=s.actuation)
+        meaning = _meanings(s)
         # the problem's own coefficients (its amplitude equation's layout), Fc and omega first
         names = [k for k in NAMES if k in ("Fc", "omega") or k in s.problem.complex_parameters]
         data = {
             "what": "amplitude-equation coefficients computed from the full model (no multiple scales)",
             "normalisation": "A is the complex tip amplitude: r - s e_z ~ A e^(i omega t) varphi(s) + c.c., "
                              "varphi(1) = 1; " + GROWTH,
-            "scenario": s.name, "drag_c": args.drag, "G": 0.0,
+            "scenario": s.name, "load": s.load, "drag_c": args.drag, "G": 0.0,
             "resolution": {"N": N, "N_check": Nc},
             "error_estimate": f"|value(N = {N}) - value(N = {Nc})|, floored at 1e-14 |value|; values "
                               "rounded to the decade of that error",
-            "values": {k: dict(_complex_entry(_typed(k, est[k].value), est[k].error), meaning=MEANING[k])
+            "values": {k: dict(_complex_entry(_typed(k, est[k].value), est[k].error), meaning=meaning[k])
                        for k in names},
         }
         lines = [f"full model, {s.name}, drag c = {args.drag:g}, N = {N} (error: difference with "
-                 f"N = {Nc})"]
+                 f"N = {Nc}); {s.load}"]
         for k in names:
             v = est[k]
             if k in ("Fc", "omega"):
@@ -147,6 +157,9 @@ def _coefficients(parser):
                 "Richardson offsets are halved)")
             lines.append(f"{'kappa':8s}= {_fmt_complex(kappa, err)}   [error {err:.1g}]")
         if args.checks:
+            if s.actuation != TIP:
+                raise UsageError(f"coefficients --checks --scenario {s.name}: the whirling and "
+                                 "beating checks are written for the tip follower force only")
             chk = _independent_checks(args.drag, N)
             data["independent_checks"] = chk
             rel = chk["relative_difference_from_normal_form"]
@@ -156,9 +169,9 @@ def _coefficients(parser):
     return run
 
 
-def _eigen_block(u, F, G, c, block, k):
+def _eigen_block(u, F, G, c, block, k, actuation=TIP):
     from .stability import block_components, eigenvalues, pencil
-    J, B = pencil(u, F, G, c, block)
+    J, B = pencil(u, F, G, c, block, actuation)
     return eigenvalues(J, B, k=k, ncomp=block_components(block))
 
 
@@ -166,8 +179,10 @@ def _eigen_block(u, F, G, c, block, k):
             scenario=SCENARIO)
 def _eigenvalues(parser):
     parser.add_argument("--F", type=bounded_float("F", -FORCE_MAX, FORCE_MAX), required=True,
-                        help=f"follower-force magnitude F, between {-FORCE_MAX:g} and {FORCE_MAX:g} "
-                             "(F < 0 pulls; large |F| needs a large --N)")
+                        help=f"follower-force magnitude F (the scenario's load: the tip force, in "
+                             "B/L^2, or the distributed load's density, in B/L^3), between "
+                             f"{-FORCE_MAX:g} and {FORCE_MAX:g} (F < 0 pulls; large |F| needs a "
+                             "large --N)")
     parser.add_argument("--G", type=bounded_float("G", 0.0, G_MAX_STEADY), default=0.0,
                         help=f"shear rate G, between 0 and {G_MAX_STEADY:g} (default 0)")
     parser.add_argument("--k", type=int, default=4, choices=range(1, 21), metavar="K",
@@ -176,22 +191,24 @@ def _eigenvalues(parser):
 
     def run(args):
         from .steady import steady_state
-        problem_setup(args, "eigenvalues", [args.G])
+        s = problem_setup(args, "eigenvalues", [args.G])
         N = args.N
         Nc = _check_resolution(N)
         res = {}
         for n in (N, Nc):
-            u = steady_state(n, args.F, args.G, args.drag)
+            u = steady_state(n, args.F, args.G, args.drag, actuation=s.actuation)
             # a few extra eigenvalues at each resolution, so that the nearest-neighbour match is fair
-            res[n] = {b: _eigen_block(u, args.F, args.G, args.drag, b, args.k + 4)
+            res[n] = {b: _eigen_block(u, args.F, args.G, args.drag, b, args.k + 4, s.actuation)
                       for b in ("in", "out")}
-        data = {"what": GROWTH, "F": args.F, "G": args.G, "drag_c": args.drag,
+        data = {"what": GROWTH, "scenario": s.name, "F": args.F, "load": s.load, "G": args.G,
+                "drag_c": args.drag,
                 "blocks": {"in": "in-plane perturbations (x, z components; even under y -> -y)",
                            "out": "out-of-plane perturbations (y components; odd under y -> -y)"},
                 "resolution": {"N": N, "N_check": Nc},
                 "error_estimate": f"distance to the nearest eigenvalue at N = {Nc}",
                 "eigenvalues": {}}
-        lines = [f"full model, F = {args.F:g}, G = {args.G:g}, drag c = {args.drag:g}, N = {N}; {GROWTH}"]
+        lines = [f"full model, {s.name}, F = {args.F:g} ({s.load}), G = {args.G:g}, drag c = "
+                 f"{args.drag:g}, N = {N}; {GROWTH}"]
         for b in ("in", "out"):
             entries = []
             lines.append(f"{b}-plane block:" if b == "in" else "out-of-plane block:")
@@ -229,17 +246,23 @@ def _thresholds(parser):
     def run(args):
         from .stability import shear_rate2, threshold_G0
         from .thresholds import BLOCK_NAMES, hopf_curve
-        problem_setup(args, "thresholds", args.G)
+        s = problem_setup(args, "thresholds", args.G)
+        act = s.actuation
         N = args.N
         Nc = _check_resolution(N)
         G = sorted(set(args.G))
-        curves = {n: {b: hopf_curve(b, G, c=args.drag, N=n, check_leading="all" if n == N else None)
+        curves = {n: {b: hopf_curve(b, G, c=args.drag, N=n, check_leading="all" if n == N else None,
+                                    actuation=act)
                       for b in ("in", "out")} for n in (N, Nc)}
-        Fc, omega, gamma = threshold_G0(N, args.drag)
-        Fc_lo = threshold_G0(Nc, args.drag)[0]
+        Fc, omega, gamma = threshold_G0(N, args.drag, actuation=act)
+        Fc_lo, omega_lo, _ = threshold_G0(Nc, args.drag, actuation=act)
+        Fc_err = max(abs(Fc - Fc_lo), 1e-14 * Fc)
+        omega_err = max(abs(omega - omega_lo), 1e-14 * omega)
         data = {"what": "follower force F at which the leading eigenvalue of a block crosses Re lambda = 0 "
-                        "about the exact steady sheared state", "drag_c": args.drag,
-                "Fc": significant(Fc, max(abs(Fc - Fc_lo), 1e-14 * Fc)),
+                        "about the exact steady sheared state", "scenario": s.name, "load": s.load,
+                "drag_c": args.drag,
+                "Fc": significant(Fc, Fc_err), "Fc_error": float(f"{Fc_err:.1g}"),
+                "omega_c": significant(omega, omega_err), "omega_c_error": float(f"{omega_err:.1g}"),
                 "resolution": {"N": N, "N_check": Nc},
                 "error_estimate": f"|F(N = {N}) - F(N = {Nc})|, floored at 1e-14 F",
                 "parabola": "Fc + (Re xi / Re gamma) G^2 with this model's xi, gamma (eq. thresholds)",
@@ -247,9 +270,12 @@ def _thresholds(parser):
                            "stability threshold); checked at every G by a full eigen-decomposition",
                 "omega": "Im lambda of the crossing eigenvalue (angular frequency of the emerging beating)",
                 "blocks": {}}
-        lines = [f"full model Hopf thresholds, drag c = {args.drag:g}, N = {N} (error: difference with N = {Nc})"]
+        lines = [f"full model Hopf thresholds, {s.name}, drag c = {args.drag:g}, N = {N} (error: "
+                 f"difference with N = {Nc}); {s.load}",
+                 f"Fc = {significant(Fc, Fc_err)}, omega = {significant(omega, omega_err)} at G = 0 "
+                 f"[errors {Fc_err:.1g}, {omega_err:.1g}]"]
         for b in ("in", "out"):
-            xi = -shear_rate2(N, Fc, args.drag, b)[2]
+            xi = -shear_rate2(N, Fc, args.drag, b, actuation=act)[2]
             hi, lo = curves[N][b], curves[Nc][b]
             rows = []
             lines.append(BLOCK_NAMES[b] + ":")

@@ -14,7 +14,13 @@ first-order system
     r(0) = 0, t(0) = e_z                             eq. (bcs wall)
     Fint(1) = -force t(1),  M(1) = 0                 eq. (bcs tip)
 
-``force`` is the follower-force magnitude (the paper's F), ``G`` the amplitude of the imposed flow
+``force`` is the follower-force magnitude (the paper's F), or, with ``actuation`` =
+:data:`DISTRIBUTED`, the density F of a compressive follower load along the tangent (units B/L^3,
+no tip force): the external load -F t per unit length enters the force balance and the tip is free,
+
+    Fint_s = (I - c t t).(r_t - u) + F t,     Fint(1) = 0,  M(1) = 0,
+
+so the straight state carries Fint = -F (1 - s) e_z (tension -F (1 - s)).  ``G`` the amplitude of the imposed flow
 u = G z e_x at the instant of the call (the paper's shear rate G for its steady shear; a(t) of a
 problem's flows, :func:`fullmodel.setup.shear_amplitude`), ``c`` the drag anisotropy of the
 resistive-force law (I - c t t), c in [0, 1) (a problem's default: ``fullmodel.setup``).  Which
@@ -80,7 +86,8 @@ __all__ = [
     "FIELDS", "N_FIELDS", "IN_PLANE", "OUT_OF_PLANE", "state_size", "unpack", "pack",
     "straight_state", "residual", "jacobian_u", "jacobian_ut", "jacobians", "residual_dforce",
     "residual_dG", "tip_position", "nodes", "block_indices", "check_parameters",
-    "range_error", "FORCE_MAX", "G_MAX_STEADY", "G_MAX_CONTINUATION",
+    "range_error", "FORCE_MAX", "G_MAX_STEADY", "G_MAX_CONTINUATION", "TIP", "DISTRIBUTED",
+    "ACTUATIONS", "check_actuation",
 ]
 
 FIELDS = ("r_x", "r_y", "r_z", "t_x", "t_y", "t_z",
@@ -88,6 +95,18 @@ FIELDS = ("r_x", "r_y", "r_z", "t_x", "t_y", "t_z",
 N_FIELDS = 12
 _R, _T, _F, _M = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
 _X, _Z = 0, 2
+
+#: the actuations the residual discretises (the kinds of ``problem.problems.Actuation``)
+TIP = "tip-follower-force"
+DISTRIBUTED = "distributed-follower-load"
+ACTUATIONS = (TIP, DISTRIBUTED)
+
+
+def check_actuation(actuation):
+    """The actuation itself if it is one of :data:`ACTUATIONS`; else ValueError."""
+    if actuation not in ACTUATIONS:
+        raise ValueError(f"unknown actuation {actuation!r} (known: {', '.join(ACTUATIONS)})")
+    return actuation
 
 # y -> -y maps r, t, Fint (vectors) to (x, -y, z) and M (a pseudovector, M = t x t_s) to
 # (-x, y, -z): a state in the xz plane has only the even components, and the linearisation about
@@ -165,13 +184,17 @@ def pack(fields):
     return fields.reshape(-1).copy()
 
 
-def straight_state(N, force):
-    """The vertical state r = s e_z, t = e_z, Fint = -force e_z, M = 0 (eq. (base state)); exact at G = 0."""
+def straight_state(N, force, actuation=TIP):
+    """The vertical state r = s e_z, t = e_z, M = 0 and Fint = -force e_z (eq. (base state)), or
+    Fint = -F (1 - s) e_z under the distributed load; exact at G = 0."""
     s = nodes(N)
     f = np.zeros((N_FIELDS, len(s)))
     f[2] = s
     f[5] = 1.0
-    f[8] = -float(force)
+    if check_actuation(actuation) == TIP:
+        f[8] = -float(force)
+    else:
+        f[8] = -float(force) * (1.0 - s)
     return f.reshape(-1)
 
 
@@ -203,12 +226,14 @@ def _relative_velocity(f, ft, G):
     return w
 
 
-def residual(u, ut, force, G, c):
+def residual(u, ut, force, G, c, actuation=TIP):
     """R(u, u_t; force, G, c): the collocated system (module docstring), shape (12 (N + 1),).
 
     Interior rows: r_s - t, t_s - M x t, Fint_s - (I - c t t).(r_t - G z e_x), M_s - Fint x t.
     Replaced rows: r(0), t(0) - e_z at s_0;  Fint(1) + force t(1), M(1) at s_N.
+    :data:`DISTRIBUTED`: the Fint rows Fint_s - (I - c t t).(r_t - G z e_x) - force t, tip Fint(1).
     """
+    distributed = check_actuation(actuation) == DISTRIBUTED
     f = unpack(u)
     ft = unpack(ut)
     n = f.shape[1]
@@ -220,11 +245,13 @@ def residual(u, ut, force, G, c):
     out[_R] = r @ D.T - t
     out[_T] = t @ D.T - _cross(M, t)
     out[_F] = Fi @ D.T - drag
+    if distributed:
+        out[_F] -= force * t
     out[_M] = M @ D.T - _cross(Fi, t)
     # boundary rows: wall at s_0 for r, t; tip at s_N for Fint, M
     out[_R, 0] = r[:, 0]
     out[_T, 0] = t[:, 0] - np.array([0.0, 0.0, 1.0])
-    out[_F, -1] = Fi[:, -1] + force * t[:, -1]
+    out[_F, -1] = Fi[:, -1] if distributed else Fi[:, -1] + force * t[:, -1]
     out[_M, -1] = M[:, -1]
     return out.reshape(-1)
 
@@ -241,7 +268,7 @@ def _assemble(P, n, with_D):
     return J
 
 
-def jacobian_u(u, ut, force, G, c):
+def jacobian_u(u, ut, force, G, c, actuation=TIP):
     """dR/du (dense, exact): the linearisation of :func:`residual` in the state at fixed u_t.
 
     Interior rows, pointwise in s (w = r_t - G z e_x, (a x b)_i = eps_ijk a_j b_k):
@@ -249,7 +276,9 @@ def jacobian_u(u, ut, force, G, c):
     Fint rows  d/dt_k = c (delta_ik (t.w) + t_i w_k),  d/dz = G (e_x - c t t_x);
     M rows  d/dFint_j = -eps_ijk t_k,  d/dt_k = -eps_ijk Fint_j;  plus D on every diagonal block.
     Boundary rows as in :func:`residual` (the Fint tip rows: d/dFint_i = 1, d/dt_i = force).
+    :data:`DISTRIBUTED`: Fint rows d/dt_k gain -force delta_ik; the tip rows only d/dFint_i = 1.
     """
+    distributed = check_actuation(actuation) == DISTRIBUTED
     f = unpack(u)
     ft = unpack(ut)
     n = f.shape[1]
@@ -267,6 +296,8 @@ def jacobian_u(u, ut, force, G, c):
     tw = (t * w).sum(0)
     P[_F, _T] = c * (eye3[:, :, None] * tw + t[:, None, :] * w[None, :, :])
     P[_F, 2] = G * (eye3[:, _X][:, None] - c * t * t[_X])
+    if distributed:
+        P[_F, _T] -= force * eye3[:, :, None]
     # M rows: M_s - eps_ijk Fint_j t_k
     P[_M, _F] = -np.einsum("ijk,kn->ijn", _EPS, t)
     P[_M, _T] = -np.einsum("ijk,jn->ikn", _EPS, Fi)
@@ -278,8 +309,9 @@ def jacobian_u(u, ut, force, G, c):
     for k in range(6, 12):
         J[k, -1] = 0
         J[k, -1, k, -1] = 1
-    for i in range(3):
-        J[6 + i, -1, 3 + i, -1] = force
+    if not distributed:
+        for i in range(3):
+            J[6 + i, -1, 3 + i, -1] = force
     return J.reshape(N_FIELDS * n, N_FIELDS * n)
 
 
@@ -298,16 +330,21 @@ def jacobian_ut(u, c):
     return Mm.reshape(N_FIELDS * n, N_FIELDS * n)
 
 
-def jacobians(u, ut, force, G, c):
+def jacobians(u, ut, force, G, c, actuation=TIP):
     """(dR/du, dR/du_t) at (u, u_t): the pair a Newton or BDF step needs."""
-    return jacobian_u(u, ut, force, G, c), jacobian_ut(u, c)
+    return jacobian_u(u, ut, force, G, c, actuation), jacobian_ut(u, c)
 
 
-def residual_dforce(u):
-    """dR/dforce: t(1) in the Fint tip rows (eq. (bcs tip a)), zero elsewhere."""
+def residual_dforce(u, actuation=TIP):
+    """dR/dforce: t(1) in the Fint tip rows (eq. (bcs tip a)), zero elsewhere; under the
+    distributed load -t in the interior Fint rows, zero in the tip rows."""
     f = unpack(u)
     out = np.zeros(f.shape, dtype=f.dtype)
-    out[_F, -1] = f[_T, -1]
+    if check_actuation(actuation) == TIP:
+        out[_F, -1] = f[_T, -1]
+    else:
+        out[_F] = -f[_T]
+        out[_F, -1] = 0
     return out.reshape(-1)
 
 

@@ -26,6 +26,10 @@ beating (a_x = 1, a_y = 0) gives kappa = i Omega_2 - gamma F_2 = alpha + beta, c
 along the truncated series, taken exactly by a discrete Cauchy integral (R is polynomial), and
 harmonics in tau by an exact discrete Fourier transform (R along the series is a trigonometric
 polynomial of degree <= 6 in tau).
+
+Nothing above depends on where the follower load acts: under the distributed load
+(``actuation`` = :data:`fullmodel.model.DISTRIBUTED`, force = its density, Fc its critical value)
+the same expansion of the same residual gives that problem's alpha, beta.
 """
 from __future__ import annotations
 
@@ -58,21 +62,21 @@ def _embed(vec, N, block):
     return out
 
 
-def critical_modes(N, Fc, c):
+def critical_modes(N, Fc, c, actuation=model.TIP):
     """(u0, J, B, omega, q_x, q_y, p_x): straight state, full pencil and critical eigenvectors.
 
     q_x from the in-plane block, scaled to tip displacement e_x; q_y its quarter rotation; p_x the
     in-plane left eigenvector, y^H B q_x = 1.  All in the full 12 (N + 1) space.
     """
-    u0 = model.straight_state(N, Fc)
-    lam, xb = critical_eigenpairs(N, Fc, c)["in"]
-    Jb, Bb = pencil(u0, Fc, 0.0, c, "in")
+    u0 = model.straight_state(N, Fc, actuation)
+    lam, xb = critical_eigenpairs(N, Fc, c, actuation)["in"]
+    Jb, Bb = pencil(u0, Fc, 0.0, c, "in", actuation)
     yb = left_eigenvector(Jb, Bb, lam, xb)
     qx = _embed(xb, N, "in")
     qx /= model.tip_position(qx)[0]
     px = _embed(yb, N, "in")
     qy = rotate_quarter(qx)
-    J, B = pencil(u0, Fc, 0.0, c)
+    J, B = pencil(u0, Fc, 0.0, c, actuation=actuation)
     return u0, J, B, lam, qx, qy, px
 
 
@@ -81,14 +85,14 @@ def _harmonics(samples):
     return np.fft.fft(samples, axis=0) / samples.shape[0]
 
 
-def _eps_coefficient(series, omega, Fc, c, order):
+def _eps_coefficient(series, omega, Fc, c, order, actuation=model.TIP):
     """eps^order coefficient of R(sum eps^k u_k(tau), omega sum eps^k d_tau u_k(tau)), sampled in tau.
 
     ``series`` is a list of harmonic dicts {k: vector} for u_1, u_2, ...; returns (n_tau, size).
     """
     tau = 2 * np.pi * np.arange(_NTAU) / _NTAU
     degree = 3 * len(series)
-    u0 = model.straight_state(model.unpack(series[0][1]).shape[1] - 1, Fc)
+    u0 = model.straight_state(model.unpack(series[0][1]).shape[1] - 1, Fc, actuation)
     out = []
     for tj in tau:
         terms = [sum(v * np.exp(1j * k * tj) for k, v in h.items()) for h in series]
@@ -97,37 +101,37 @@ def _eps_coefficient(series, omega, Fc, c, order):
         def R_eps(e):
             u = u0 + sum(e ** (m + 1) * x for m, x in enumerate(terms))
             ut = sum(e ** (m + 1) * x for m, x in enumerate(dterms))
-            return model.residual(u, ut, Fc, 0.0, c)
+            return model.residual(u, ut, Fc, 0.0, c, actuation)
 
         out.append(taylor_coefficients(R_eps, degree, points=degree + 2)[order])
     return np.array(out)
 
 
-def cubic_rate(N, Fc, c, ax, ay, modes=None):
+def cubic_rate(N, Fc, c, ax, ay, modes=None, actuation=model.TIP):
     """kappa = i Omega_2 - gamma F_2 for the periodic orbit with A = eps (ax e_x + ay e_y) (module docstring).
 
     Returns (kappa, check) where check is the size of the spurious first harmonic at eps^2
     (zero in exact arithmetic: quadratic terms only make harmonics 0 and 2).
     """
-    u0, J, B, omega, qx, qy, px = modes or critical_modes(N, Fc, c)
+    u0, J, B, omega, qx, qy, px = modes or critical_modes(N, Fc, c, actuation)
     omega = omega.imag
     Q = ax * qx + ay * qy
     u1 = {1: Q, -1: Q.conj()}
-    N2 = _harmonics(_eps_coefficient([u1], omega, Fc, c, 2))
+    N2 = _harmonics(_eps_coefficient([u1], omega, Fc, c, 2, actuation))
     nt = _NTAU
     u2 = {}
     for k in (0, 2, -2):
         u2[k] = np.linalg.solve(J + 1j * k * omega * B, -N2[k % nt])
     check = np.abs(N2[1]).max() / np.abs(N2).max()
-    N3 = _harmonics(_eps_coefficient([u1, u2], omega, Fc, c, 3))
+    N3 = _harmonics(_eps_coefficient([u1, u2], omega, Fc, c, 3, actuation))
     kappa = -np.vdot(px, N3[1]) / np.vdot(px, B @ qx)
     return kappa, check
 
 
-def alpha_beta(N, Fc, c):
+def alpha_beta(N, Fc, c, actuation=model.TIP):
     """(alpha, beta): beating gives alpha + beta, circular whirling 2 beta (module docstring)."""
-    modes = critical_modes(N, Fc, c)
-    k_beat, _ = cubic_rate(N, Fc, c, 1.0, 0.0, modes)
-    k_whirl, _ = cubic_rate(N, Fc, c, 1.0, 1j, modes)
+    modes = critical_modes(N, Fc, c, actuation)
+    k_beat, _ = cubic_rate(N, Fc, c, 1.0, 0.0, modes, actuation)
+    k_whirl, _ = cubic_rate(N, Fc, c, 1.0, 1j, modes, actuation)
     beta = k_whirl / 2
     return k_beat - beta, beta

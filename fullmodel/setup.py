@@ -3,9 +3,11 @@
 A :class:`problem.problems.Problem` becomes what the solvers take (the imposed flow's amplitude,
 the drag default, which subcommand answers it), typed once here.
 
-The full model knows one actuation (the tip follower force F t(1), eq. bcs tip) and one drag law
-(resistive-force theory (I - c t t).(r_t - u), eq. sbt dim); a problem with another is refused by
-:func:`setup` in one line naming what is supported.  The flows are u = a(t) z e_x with
+The full model knows two actuations (``fullmodel.model.ACTUATIONS``: the tip follower force
+F t(1), eq. bcs tip, and the distributed follower load of density F along the tangent) and one
+drag law (resistive-force theory (I - c t t).(r_t - u), eq. sbt dim); a problem with another is
+refused by :func:`setup` in one line naming what is supported.  ``Setup.actuation`` is the kind
+the solvers take as their ``actuation`` argument.  The flows are u = a(t) z e_x with
 
     a(t) = sum over the problem's flows of  G               (a steady flow, eq. force and moment
                                                               balances a)
@@ -35,12 +37,16 @@ from dataclasses import dataclass
 
 from problem.problems import DEFAULT, Problem, get
 
-__all__ = ["ACTUATION", "DRAG", "DRAG_C", "Setup", "Unsupported", "setup", "default_drag",
+from .model import ACTUATIONS, TIP
+
+__all__ = ["ACTUATION", "ACTUATIONS", "DRAG", "DRAG_C", "Setup", "Unsupported", "setup", "default_drag",
            "shear_amplitude", "COMMANDS", "refusal"]
 
-#: the actuation and drag law the full model discretises (fullmodel/model.py)
-ACTUATION = "tip-follower-force"
+#: the paper's actuation, and the drag law the full model discretises (fullmodel/model.py)
+ACTUATION = TIP
 DRAG = "resistive-force"
+#: the subcommands whose code takes the distributed follower load (the others refuse it)
+DISTRIBUTED_COMMANDS = ("coefficients", "eigenvalues", "thresholds", "run")
 
 
 class Unsupported(ValueError):
@@ -52,11 +58,19 @@ class Setup:
     """A problem as the full model's solvers see it.
 
     ``c``: the drag anisotropy default (``problem.drag.anisotropy``); ``steady``: a steady flow
-    G z e_x acts; ``harmonic``: a harmonic flow G_o cos(Omega t) z e_x acts."""
+    G z e_x acts; ``harmonic``: a harmonic flow G_o cos(Omega t) z e_x acts; ``actuation``: the
+    kind of its follower load (``fullmodel.model.TIP`` or ``DISTRIBUTED``)."""
     problem: Problem
     c: float
     steady: bool
     harmonic: bool
+    actuation: str = TIP
+
+    @property
+    def load(self) -> str:
+        """The load parameter F in words, with its units (printed beside every value of F)."""
+        a = self.problem.actuation
+        return f"F: {a.meaning} (units {a.units})"
 
     @property
     def name(self) -> str:
@@ -71,23 +85,20 @@ class Setup:
 def setup(problem=DEFAULT) -> Setup:
     """The full model's reading of ``problem`` (a Problem or a registered name).
 
-    >>> from dataclasses import replace
-    >>> from problem.problems import Actuation
-    >>> try:
-    ...     setup(replace(DEFAULT, actuation=Actuation(kind="distributed-follower-load")))
-    ... except Unsupported as exc:
-    ...     print(exc)
-    problem 'steady-shear': the full model has no actuation 'distributed-follower-load' (supported: tip-follower-force)
+    >>> setup("distributed-load").actuation
+    'distributed-follower-load'
+    >>> setup("distributed-load").load
+    'F: follower load per unit length along the tangent (units B/L^3)'
     """
     p = get(problem)
-    if p.actuation.kind != ACTUATION:
+    if p.actuation.kind not in ACTUATIONS:
         raise Unsupported(f"problem {p.name!r}: the full model has no actuation "
-                          f"{p.actuation.kind!r} (supported: {ACTUATION})")
+                          f"{p.actuation.kind!r} (supported: {', '.join(ACTUATIONS)})")
     if p.drag.kind != DRAG:
         raise Unsupported(f"problem {p.name!r}: the full model has no drag law "
                           f"{p.drag.kind!r} (supported: {DRAG})")
     return Setup(p, float(p.drag.anisotropy), any(f.time == "steady" for f in p.flows),
-                 any(f.time == "harmonic" for f in p.flows))
+                 any(f.time == "harmonic" for f in p.flows), p.actuation.kind)
 
 
 def default_drag(problem=DEFAULT) -> float:
@@ -110,15 +121,23 @@ def refusal(s: Setup, command: str, G=()) -> str | None:
     coefficient, from the forced linear response: :mod:`fullmodel.response`); eigenvalues and
     thresholds linearise about a steady state, which a time-periodic flow does not have; run and
     sweep step an autonomous system (the residual's G is constant in time); the figures are the
-    steady shear's (thresholds over G, the validity map).
+    steady shear's (thresholds over G, the validity map).  The distributed follower load is
+    answered by :data:`DISTRIBUTED_COMMANDS` only (sweep, orbit, continue and the figures are
+    written for the tip follower force).
 
     >>> refusal(setup("shear-free"), "eigenvalues", [0.0]) is None
     True
     >>> refusal(setup("shear-free"), "run", [1.0])
     '--scenario shear-free has no steady shear: --G must be 0 (got 1)'
+    >>> refusal(setup("distributed-load"), "orbit")
+    'orbit --scenario distributed-load: written for the tip follower force only; the distributed follower load is answered by coefficients, eigenvalues, thresholds, run'
     """
     if command not in COMMANDS:
         raise ValueError(f"unknown subcommand {command!r}")
+    if s.actuation != TIP and (command not in DISTRIBUTED_COMMANDS or s.harmonic):
+        return (f"{command} --scenario {s.name}: written for the tip follower force only; the "
+                f"distributed follower load is answered by {', '.join(DISTRIBUTED_COMMANDS)}"
+                + (" (steady flows only)" if s.harmonic else ""))
     if s.harmonic and command in ("eigenvalues", "thresholds"):
         return (f"{command} --scenario {s.name}: its flow is time-periodic, so there is no steady "
                 f"state to linearise about (its kappa: coefficients --scenario {s.name})")

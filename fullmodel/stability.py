@@ -13,6 +13,9 @@ block (in-plane components, xz) and the 'out' block (out-of-plane, y) of ``model
 Eigenvalue derivatives come from the discretised pencil (DESIGN.md, "Small parameters"):
 d lambda/dp = -y^H (dP/dp) x / (y^H B x) with left / right eigenvectors y, x, and higher orders
 from bordered solves with the same matrix [[P, B x], [x^H, 0]].
+
+Every function takes the ``actuation`` of :mod:`fullmodel.model` (default the tip follower force;
+:data:`fullmodel.model.DISTRIBUTED`: ``force`` is the density of a follower load along the tangent).
 """
 from __future__ import annotations
 
@@ -32,9 +35,9 @@ __all__ = [
 ]
 
 
-def pencil(u, force, G, c, block=None):
+def pencil(u, force, G, c, block=None, actuation=model.TIP):
     """(J, B) of P(lambda) = J + lambda B at the steady state u, optionally restricted to a block."""
-    J, B = model.jacobians(u, np.zeros_like(u), force, G, c)
+    J, B = model.jacobians(u, np.zeros_like(u), force, G, c, actuation)
     if block is None:
         return J, B
     ix = model.block_indices(model.unpack(u).shape[1] - 1, block)
@@ -137,15 +140,15 @@ def left_eigenvector(J, B, lam, x):
     return y / np.vdot(y, B @ x).conj()
 
 
-def leading(u, force, G, c, block, N=None):
+def leading(u, force, G, c, block, N=None, actuation=model.TIP):
     """The leading eigenvalue (largest Re, Im >= 0) of a block and its polished eigenvector."""
-    J, B = pencil(u, force, G, c, block)
+    J, B = pencil(u, force, G, c, block, actuation)
     lam, vr = eigenvalues(J, B, vectors=True, ncomp=block_components(block))
     i = next(i for i, z in enumerate(lam) if z.imag >= 0)
     return eigenpair(J, B, lam[i], vr[:, i])
 
 
-def _block_matrices_along(u, du, force, dforce, G, dG, c, block, degree):
+def _block_matrices_along(u, du, force, dforce, G, dG, c, block, degree, actuation=model.TIP):
     """Taylor coefficients in h of J and B along (u + h du, force + h dforce, G + h dG)."""
     N = model.unpack(u).shape[1] - 1
     ix = model.block_indices(N, block)
@@ -154,26 +157,26 @@ def _block_matrices_along(u, du, force, dforce, G, dG, c, block, degree):
 
     def JB(h):
         uh = u + sum(h ** (k + 1) * d for k, d in enumerate(du))
-        J, B = model.jacobians(uh, zero, force + h * dforce, G + h * dG, c)
+        J, B = model.jacobians(uh, zero, force + h * dforce, G + h * dG, c, actuation)
         return np.stack([J[np.ix_(ix, ix)], B[np.ix_(ix, ix)]])
 
     return taylor_coefficients(JB, degree, points=degree + 2)
 
 
-def force_rate(u, force, G, c, block, lam, x):
+def force_rate(u, force, G, c, block, lam, x, actuation=model.TIP):
     """d lambda/dforce along the steady branch: -y^H (dJ + lambda dB) x / (y^H B x).
 
     dJ, dB are the exact first Taylor coefficients of J, B along (u + h du/dforce, force + h).
     """
-    du = force_derivative(u, force, G, c)
-    coef = _block_matrices_along(u, [du], force, 1.0, G, 0.0, c, block, 2)
+    du = force_derivative(u, force, G, c, actuation)
+    coef = _block_matrices_along(u, [du], force, 1.0, G, 0.0, c, block, 2, actuation)
     J0, B0 = coef[0]
     dJ, dB = coef[1]
     y = left_eigenvector(np.real_if_close(J0), np.real_if_close(B0), lam, x)
     return -np.vdot(y, (dJ + lam * dB) @ x) / np.vdot(y, B0 @ x)
 
 
-def shear_rate2(N, force, c, block, lam0=None, x0=None):
+def shear_rate2(N, force, c, block, lam0=None, x0=None, actuation=model.TIP):
     """(lambda_0, lambda_1, lambda_2) of lambda(G) = lambda_0 + lambda_1 G + lambda_2 G^2 + ... at fixed force.
 
     Regular perturbation of the pencil P(lambda, G) = sum_k G^k (J_k + lambda B_k) along the exact
@@ -186,12 +189,12 @@ def shear_rate2(N, force, c, block, lam0=None, x0=None):
     with x_0^H x_k = 0 (the bordered matrix [[P_0, B_0 x_0], [x_0^H, 0]] solves both).  lambda_1 = 0
     by the x -> -x, G -> -G symmetry (returned as a check).  xi = -lambda_2 at force = Fc.
     """
-    us = shear_series(N, force, c, order=2)
-    coef = _block_matrices_along(us[0], us[1:], force, 0.0, 0.0, 1.0, c, block, 5)
+    us = shear_series(N, force, c, order=2, actuation=actuation)
+    coef = _block_matrices_along(us[0], us[1:], force, 0.0, 0.0, 1.0, c, block, 5, actuation)
     J = [np.real_if_close(coef[k][0]) for k in range(3)]
     B = [np.real_if_close(coef[k][1]) for k in range(3)]
     if lam0 is None:
-        lam0, x0 = critical_eigenpairs(N, force, c)[block]
+        lam0, x0 = critical_eigenpairs(N, force, c, actuation)[block]
     lam0, x0 = eigenpair(J[0], B[0], lam0, x0)
     n = len(x0)
     b = x0 / np.vdot(x0, x0)
@@ -216,77 +219,83 @@ def resample(x, N_from, N_to, block):
     return interpolate(f, nodes(N_to)).reshape(-1)
 
 
-def _leading_rate_G0(N, force, c, block="out"):
-    u = model.straight_state(N, force)
-    J, B = pencil(u, force, 0.0, c, block)
+def _leading_rate_G0(N, force, c, block="out", actuation=model.TIP):
+    u = model.straight_state(N, force, actuation)
+    J, B = pencil(u, force, 0.0, c, block, actuation)
     return eigenvalues(J, B, k=1, ncomp=block_components(block))[0]
 
 
-_SCAN_N = 12  # the scan only brackets the crossing; the Newton stage runs at the requested N
+# The scan only brackets the crossing; the Newton stage runs at the requested N.  The distributed
+# load's modes (entire functions, more oscillatory at its larger F) first pass the resolution
+# test of :func:`eigenvalues` at N = 16 over the whole scan (measured: at N = 12 none above F = 60).
+_SCAN_N = {model.TIP: 12, model.DISTRIBUTED: 16}
+_SCAN = (1.0, 200.0, 4.0)
 
 
 @functools.lru_cache(maxsize=16)
-def _threshold_G0(N, scan, tol):
+def _threshold_G0(N, scan, tol, actuation=model.TIP):
     F_lo, F_hi, dF = scan
     Fs = np.arange(F_lo, F_hi + dF / 2, dF)
+    n_scan = _SCAN_N[model.check_actuation(actuation)]
     prev = None
     for F in Fs:
-        rate = _leading_rate_G0(_SCAN_N, F, 0.0).real
+        rate = _leading_rate_G0(n_scan, F, 0.0, actuation=actuation).real
         if prev is not None and prev[1] < 0 <= rate:
             break
         prev = (F, rate)
     else:
         raise RuntimeError("no Hopf crossing found in the scan")
     F = prev[0] + (F - prev[0]) * (-prev[1]) / (rate - prev[1])   # secant inside the bracket
-    u = model.straight_state(_SCAN_N, F)
-    lam, x = leading(u, F, 0.0, 0.0, "out")
-    x = resample(x, _SCAN_N, N, "out")
+    u = model.straight_state(n_scan, F, actuation)
+    lam, x = leading(u, F, 0.0, 0.0, "out", actuation=actuation)
+    x = resample(x, n_scan, N, "out")
     for _ in range(40):
-        u = model.straight_state(N, F)
-        J, B = pencil(u, F, 0.0, 0.0, "out")
+        u = model.straight_state(N, F, actuation)
+        J, B = pencil(u, F, 0.0, 0.0, "out", actuation)
         lam, x = eigenpair(J, B, lam, x)
-        g = force_rate(u, F, 0.0, 0.0, "out", lam, x)
+        g = force_rate(u, F, 0.0, 0.0, "out", lam, x, actuation)
         step = -lam.real / g.real
         F += step
         if abs(step) <= tol * F:
             break
     else:
         raise RuntimeError("threshold Newton did not converge")
-    u = model.straight_state(N, F)
-    J, B = pencil(u, F, 0.0, 0.0, "out")
+    u = model.straight_state(N, F, actuation)
+    J, B = pencil(u, F, 0.0, 0.0, "out", actuation)
     lam, x = eigenpair(J, B, lam, x)
-    g = force_rate(u, F, 0.0, 0.0, "out", lam, x)
+    g = force_rate(u, F, 0.0, 0.0, "out", lam, x, actuation)
     return F, lam.imag, g, lam, x
 
 
-def threshold_G0(N, c=DRAG_C, scan=(1.0, 200.0, 4.0), tol=1e-14):
+def threshold_G0(N, c=DRAG_C, scan=_SCAN, tol=1e-14, actuation=model.TIP):
     """(Fc, omega, gamma) of the shear-free Hopf point: first F where Re lambda_1 changes sign.
 
     A scan of the leading eigenvalue of the straight state over F (at a coarse resolution)
     brackets the crossing; Newton F <- F - Re lambda / Re(d lambda/dF) at resolution N, with
     d lambda/dF = gamma from :func:`force_rate`, polishes it.  The straight-state linearisation
     of horizontal perturbations does not involve c (they see the drag I), so neither do Fc, omega,
-    gamma; ``c`` is accepted for a uniform signature.
+    gamma; ``c`` is accepted for a uniform signature.  Under the distributed load (``actuation``)
+    ``force`` is the load density and Fc its critical value.
 
     >>> Fc, omega, gamma = threshold_G0(16)
     >>> round(Fc, 6), round(omega, 4)
     (37.695431, 191.2586)
     """
-    F, om, g, _, _ = _threshold_G0(int(N), tuple(scan), tol)
+    F, om, g, _, _ = _threshold_G0(int(N), tuple(scan), tol, model.check_actuation(actuation))
     return float(F), float(om), complex(g)
 
 
-def critical_eigenpairs(N, Fc, c):
+def critical_eigenpairs(N, Fc, c, actuation=model.TIP):
     """{'in': (lambda, x), 'out': (lambda, x)}: the +i omega eigenpairs of both blocks of the straight state.
 
     The out-of-plane vector comes from :func:`threshold_G0`'s Newton; the in-plane one from its
     quarter rotation (y -> x, the O(2) symmetry of the straight state), polished in its block.
     """
-    F, om, g, lam, x_out = _threshold_G0(int(N), (1.0, 200.0, 4.0), 1e-14)
-    u = model.straight_state(N, Fc)
+    F, om, g, lam, x_out = _threshold_G0(int(N), _SCAN, 1e-14, model.check_actuation(actuation))
+    u = model.straight_state(N, Fc, actuation)
     out = {}
     for block in ("out", "in"):
-        J, B = pencil(u, Fc, 0.0, c, block)
+        J, B = pencil(u, Fc, 0.0, c, block, actuation)
         if block == "out":
             guess = x_out
         else:

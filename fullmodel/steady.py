@@ -3,6 +3,8 @@
 With r_t = 0 the system of ``model`` is the exact nonlinear steady deflection in the xz plane
 (paper Section 3.2 linearises it: r ~ s e_z + G ell(s) e_x, eqs. (steady deflection), (steady bvp)).
 Newton starts from the straight state (eq. (base state)), exact at G = 0, and continues in G.
+Every function takes the ``actuation`` of :mod:`fullmodel.model` (the tip follower force by
+default, or the distributed follower load of density ``force``).
 
 >>> import numpy as np
 >>> u = steady_state(24, force=10.0, G=1.0, c=0.5)
@@ -40,29 +42,29 @@ def newton(fun, jac, x0, tol=1e-13, maxiter=30):
     raise ConvergenceError("Newton did not converge")
 
 
-def _steady_newton(u0, force, G, c):
+def _steady_newton(u0, force, G, c, actuation=model.TIP):
     zero = np.zeros_like(u0)
-    return newton(lambda u: model.residual(u, zero, force, G, c),
-                  lambda u: model.jacobian_u(u, zero, force, G, c), u0)
+    return newton(lambda u: model.residual(u, zero, force, G, c, actuation),
+                  lambda u: model.jacobian_u(u, zero, force, G, c, actuation), u0)
 
 
-def steady_state(N, force, G, c, guess=None, G_guess=0.0):
+def steady_state(N, force, G, c, guess=None, G_guess=0.0, actuation=model.TIP):
     """The steady state at (force, G, c), resolution N: R(u, 0) = 0 (Newton, continuation in G).
 
     ``guess`` is a steady state at shear ``G_guess`` (default: the straight state at G = 0).
     The continuation step in G halves when Newton fails and grows after each success.
     """
     model.check_parameters(force, G, c)
-    u = model.straight_state(N, force) if guess is None else np.asarray(guess, dtype=float)
+    u = model.straight_state(N, force, actuation) if guess is None else np.asarray(guess, dtype=float)
     g0 = 0.0 if guess is None else float(G_guess)
     if G == g0:
-        return _steady_newton(u, force, G, c)
+        return _steady_newton(u, force, G, c, actuation)
     step = min(abs(G - g0), 2.0)
     g = g0
     while g != G:
         g_new = g + np.sign(G - g) * min(step, abs(G - g))
         try:
-            u = _steady_newton(u, force, g_new, c)
+            u = _steady_newton(u, force, g_new, c, actuation)
             g = g_new
             step *= 1.5
         except ConvergenceError:
@@ -77,27 +79,27 @@ def tip_deflection(u):
     return model.tip_position(u)[0]
 
 
-def force_derivative(u, force, G, c):
+def force_derivative(u, force, G, c, actuation=model.TIP):
     """du/dforce along the steady branch: J du/dforce = -dR/dforce (implicit function theorem)."""
-    J = model.jacobian_u(u, np.zeros_like(u), force, G, c)
-    return np.linalg.solve(J, -model.residual_dforce(u))
+    J = model.jacobian_u(u, np.zeros_like(u), force, G, c, actuation)
+    return np.linalg.solve(J, -model.residual_dforce(u, actuation))
 
 
-def shear_series(N, force, c, order=2):
+def shear_series(N, force, c, order=2, actuation=model.TIP):
     """Taylor coefficients [u_0, u_1, ..., u_order] of the steady branch u(G) about G = 0.
 
     u_0 is the straight state; each u_k solves J_0 u_k = -[G^k coefficient of R(sum_{j<k} G^j u_j; G)],
     the bracket taken exactly by :func:`series.taylor_coefficients` (R is a polynomial of degree
     <= 3 in u and 1 in G, so of degree <= 3(k - 1) + 1 in G along the truncated path).
     """
-    u0 = model.straight_state(N, force)
+    u0 = model.straight_state(N, force, actuation)
     zero = np.zeros_like(u0)
-    lu = sla.lu_factor(model.jacobian_u(u0, zero, force, 0.0, c))
+    lu = sla.lu_factor(model.jacobian_u(u0, zero, force, 0.0, c, actuation))
     terms = [u0]
     for k in range(1, order + 1):
         def R_path(g, terms=tuple(terms)):
             u = sum(g**j * uj for j, uj in enumerate(terms))
-            return model.residual(u, zero, force, g, c)
+            return model.residual(u, zero, force, g, c, actuation)
         deg = 3 * (k - 1) + 1
         rhs = taylor_coefficients(R_path, deg, points=deg + 2)[k]
         terms.append(np.real(sla.lu_solve(lu, -rhs)))

@@ -9,7 +9,8 @@ shear-free Hopf point (Fc, 0) by natural continuation in G: at each G, Newton in
 with d lambda/dF from eigenvector perturbation theory (``stability.force_rate``), the steady
 state and the eigenpair re-converged by Newton from the previous point.  Weak shear predicts the
 parabolas dF_par = (Re xi_par / Re gamma) G^2, dF_perp = (Re xi_perp / Re gamma) G^2
-(eq. (thresholds)); :func:`parabola_error` measures how far they hold.
+(eq. (thresholds)); :func:`parabola_error` measures how far they hold.  Under the distributed
+load (``actuation`` = :data:`fullmodel.model.DISTRIBUTED`) F is the load density.
 """
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ BLOCK_NAMES = {"in": "in-plane (xz, longitudinal beating): F_par",
                "out": "out-of-plane (y, transverse beating): F_perp"}
 
 
-def _hopf_point(N, G, c, block, F, u, lam, x, tol=1e-12, maxiter=40):
+def _hopf_point(N, G, c, block, F, u, lam, x, tol=1e-12, maxiter=40, actuation=model.TIP):
     """Newton in F for Re lambda_block(F, G) = 0 from (F, steady state u, eigenpair (lam, x)).
 
     Chord iteration: d lambda/dF is evaluated at the first iterate only; the predictor puts F
@@ -36,12 +37,12 @@ def _hopf_point(N, G, c, block, F, u, lam, x, tol=1e-12, maxiter=40):
     zero = np.zeros_like(u)
     g = None
     for _ in range(maxiter):
-        u = newton(lambda v: model.residual(v, zero, F, G, c),
-                   lambda v: model.jacobian_u(v, zero, F, G, c), u)
-        J, B = pencil(u, F, G, c, block)
+        u = newton(lambda v: model.residual(v, zero, F, G, c, actuation),
+                   lambda v: model.jacobian_u(v, zero, F, G, c, actuation), u)
+        J, B = pencil(u, F, G, c, block, actuation)
         lam, x = eigenpair(J, B, lam, x)
         if g is None:
-            g = force_rate(u, F, G, c, block, lam, x)
+            g = force_rate(u, F, G, c, block, lam, x, actuation)
         step = -lam.real / g.real
         if not np.isfinite(step) or abs(step) > 5.0:
             raise ConvergenceError("threshold Newton step too large")
@@ -51,7 +52,8 @@ def _hopf_point(N, G, c, block, F, u, lam, x, tol=1e-12, maxiter=40):
     raise ConvergenceError("threshold Newton did not converge")
 
 
-def hopf_curve(block, G_values, c=DRAG_C, N=32, max_step=0.5, check_leading="all"):
+def hopf_curve(block, G_values, c=DRAG_C, N=32, max_step=0.5, check_leading="all",
+               actuation=model.TIP):
     """Hopf threshold F_block(G) at each G of ``G_values`` (increasing, >= 0), by continuation from G = 0.
 
     Returns a dict with lists ``G``, ``F``, ``omega`` (Im lambda at the crossing), ``leading``
@@ -64,9 +66,9 @@ def hopf_curve(block, G_values, c=DRAG_C, N=32, max_step=0.5, check_leading="all
     G_values = sorted(float(g) for g in G_values)
     if G_values and G_values[0] < 0:
         raise ValueError("G must be >= 0")
-    Fc, _, _ = threshold_G0(N)
-    lam, x = critical_eigenpairs(N, Fc, c)[block]
-    u = model.straight_state(N, Fc)
+    Fc, _, _ = threshold_G0(N, actuation=actuation)
+    lam, x = critical_eigenpairs(N, Fc, c, actuation)[block]
+    u = model.straight_state(N, Fc, actuation)
     F, G = Fc, 0.0
     slope = 0.0        # dF/dG, for the predictor
     out = {"G": [], "F": [], "omega": [], "leading": [], "stopped": None}
@@ -75,7 +77,8 @@ def hopf_curve(block, G_values, c=DRAG_C, N=32, max_step=0.5, check_leading="all
             dG = min(max_step, target - G)
             while True:
                 try:
-                    Fn, un, lamn, xn = _hopf_point(N, G + dG, c, block, F + slope * dG, u, lam, x)
+                    Fn, un, lamn, xn = _hopf_point(N, G + dG, c, block, F + slope * dG, u, lam, x,
+                                                   actuation=actuation)
                     break
                 except (ConvergenceError, RuntimeError, np.linalg.LinAlgError):
                     dG /= 2
@@ -88,7 +91,7 @@ def hopf_curve(block, G_values, c=DRAG_C, N=32, max_step=0.5, check_leading="all
         out["F"].append(F)
         out["omega"].append(lam.imag)
         if check_leading == "all" or (check_leading == "last" and target == G_values[-1]):
-            J, B = pencil(u, F, G, c, block)
+            J, B = pencil(u, F, G, c, block, actuation)
             rates = eigenvalues(J, B, k=4, ncomp=block_components(block)).real
             out["leading"].append(bool(rates[0] <= abs(lam) * 1e-9))
         else:

@@ -80,10 +80,14 @@ def test_nonzero_shear_refused_without_a_steady_flow(capsys, tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+def test_every_actuation_of_the_problems_is_discretised():
+    from fullmodel import model
+    assert set(model.ACTUATIONS) == set(problems.ACTUATION_KINDS)
+    assert setup.setup("distributed-load").actuation == model.DISTRIBUTED
+    assert setup.setup("steady-shear").actuation == model.TIP
+
+
 def test_other_physics_refused_naming_what_is_supported():
-    other = replace(problems.DEFAULT, actuation=problems.Actuation(kind="distributed-follower-load"))
-    with pytest.raises(setup.Unsupported, match=r"supported: tip-follower-force\)$"):
-        setup.setup(other)
     with pytest.raises(setup.Unsupported, match=r"supported: resistive-force\)$"):
         setup.setup(replace(problems.DEFAULT, drag=problems.DragLaw(kind="slender-body")))
 
