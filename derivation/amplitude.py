@@ -32,6 +32,7 @@ from problem import problems
 
 from . import scenarios, secularity
 from .scenarios import Ef, Go, P, detuning, h
+from .rewrite import for_problem
 from .symbols import W_x, W_y, Wc_x, Wc_y, chi, dW_x, dW_y, dWc_x, dWc_y, g, reduce, s
 
 #: Amplitude-equation symbols of ARCHITECTURE.md (plain names: codegen looks them up by name).
@@ -148,6 +149,7 @@ def _get(comp, mono):
     return comp.get(mono, Quadrature(sp.Integer(0)))
 
 
+@for_problem
 def amplitude_equation(forcing: dict, problem=problems.DEFAULT, sc=None,
                        verify: bool = True) -> AmplitudeResult:
     """Identify Lambda, alpha, beta, gamma (and xi_par, xi_perp) and build eq. (amplitude shear).

@@ -89,7 +89,7 @@ def _unknown_funcs(k):
 def _series(problem):
     """Expanded fields and the residual problem in delta (eq. wna expansions)."""
     scenarios.check(problem)
-    base = model.base_state()
+    base = scenarios.base_state(problem)
     us = [unknowns(k) for k in range(1, MAX_ORDER + 1)]
 
     def ser(name, b):
@@ -103,7 +103,7 @@ def _series(problem):
 
     # the imposed flow and the tip load are the problem's (derivation/scenarios.py translates them)
     return model.problem(fields, d_t, shear_rate=0, tip_force=scenarios.tip_force(problem),
-                         flow=scenarios.flow(problem))
+                         flow=scenarios.flow(problem), load=scenarios.load_density(problem))
 
 
 def _coeffs(x):

@@ -72,24 +72,52 @@ _PREAMBLE = r"""\documentclass[10pt]{article}
 \begin{document}
 """
 
+def _kind(record):
+    """The actuation kind of the derived problem (the paper's when the record names none)."""
+    p = record.get("problem")
+    return p.actuation.kind if p is not None else "tip-follower-force"
+
+
+#: what the document says of each actuation (its force balance, tip condition, base state, adjoint)
+_ACTUATION_TEXT = {
+    "tip-follower-force": {
+        "load": "", "load_text": "",
+        "tip": r"\mathbf{F}=-(\mathcal{F}_c+\epsilon\chi)\mathbf{t}",
+        "base": r"-\mathcal{F}_c\mathbf{e}_z", "adjoint_label": "eq.~adjoint def",
+        "adjoint": r"the paper's adjoint (eq.~adjoint def: $\phi''''+\mathcal{F}_c\phi''-i\omega"
+                   r"\phi=0$, $\phi'(0)=\phi''(0)=\phi(1)=\phi'''(1)+\mathcal{F}_c\phi'(1)=0$, "
+                   r"$\phi(0)=1$)"},
+    "distributed-follower-load": {
+        "load": r"-(\mathcal{F}_c+\epsilon\chi)\mathbf{t}",
+        "load_text": r"with a follower load of density $\mathcal{F}=\mathcal{F}_c+\epsilon\chi$ "
+                     r"per unit length along the tangent (units $B/L^3$) and no tip force, "
+                     "\n",
+        "tip": r"\mathbf{F}=\mathbf{0}",
+        "base": r"-\mathcal{F}_c(1-s)\mathbf{e}_z",
+        "adjoint_label": r"$\phi''''+\mathcal{F}_c(1-s)\phi''-\mathcal{F}_c\phi'-i\omega\phi=0$",
+        "adjoint": r"the adjoint of the distributed load ($\phi''''+\mathcal{F}_c(1-s)\phi''-"
+                   r"\mathcal{F}_c\phi'-i\omega\phi=0$, $\phi'(0)=\phi''(0)=\phi(1)=\phi'''(1)=0$, "
+                   r"$\phi(0)=1$, as stated in \texttt{problem/})"},
+}
+
 _MODEL = r"""\section{Model and expansion}
 Input of the derivation (as coded in \texttt{derivation/model.py}, \texttt{expansion.py}): the
 problem of the paper's eqs.~(pdes transformed)--(bcs tip transformed) with the drag law $(\mathsf{I}-c\,\mathbf{t}\mathbf{t})$
 ($c$ kept symbolic; the paper has $c=\tfrac12$),
 \begin{gather*}
 \mathbf{r}_s=\mathbf{t},\quad
-\mathbf{F}_s-(\mathsf{I}-c\,\mathbf{t}\mathbf{t})\cdot(\mathbf{r}_\tau+\epsilon\mathbf{r}_T)
+\mathbf{F}_s-(\mathsf{I}-c\,\mathbf{t}\mathbf{t})\cdot(\mathbf{r}_\tau+\epsilon\mathbf{r}_T)%(load)s
 =-\epsilon^{1/2}(\mathsf{I}-c\,\mathbf{t}\mathbf{t})\cdot g z\,\mathbf{e}_x,\quad
 \mathbf{M}_s+\mathbf{t}\times\mathbf{F}=\mathbf{0},\quad \mathbf{M}=\mathbf{t}\times\mathbf{t}_s,
 \quad \mathbf{t}\cdot\mathbf{t}=1,\\
 \mathbf{r}=\mathbf{0},\ \mathbf{t}=\mathbf{e}_z \ (s=0);\qquad
-\mathbf{F}=-(\mathcal{F}_c+\epsilon\chi)\mathbf{t},\ \mathbf{M}=\mathbf{0}\ (s=1),
+%(tip)s,\ \mathbf{M}=\mathbf{0}\ (s=1),
 \end{gather*}
-expanded about $\mathbf{r}=s\mathbf{e}_z$, $\mathbf{F}=-\mathcal{F}_c\mathbf{e}_z$ in powers of
+%(load_text)sexpanded about $\mathbf{r}=s\mathbf{e}_z$, $\mathbf{F}=%(base)s$ in powers of
 $\epsilon^{1/2}$ (eq.~wna expansions), with $\mathcal{G}=\epsilon^{1/2}g$, $\mathcal{F}=\mathcal{F}_c
 +\epsilon\chi$ and $\partial_t\to\partial_\tau+\epsilon\,\partial_T$. Fields:
 $\varphi$ (eq.~phi def text, $\varphi(1)=1$), its conjugate $\varphi^*$, $\ell_c$ (eq.~lc
-problem), the adjoint $\phi$ (eq.~adjoint def, $\phi(0)=1$).
+problem), the adjoint $\phi$ (%(adjoint_label)s, $\phi(0)=1$).
 
 \textbf{How to read the formulas.} Everything below is printed from the SymPy objects of the
 derivation, and each printed form was checked to expand to exactly the derived expression
@@ -193,7 +221,7 @@ def document(record: dict) -> str:
     add(_PREAMBLE)
     add("\\title{Derivation of the amplitude equation%s}\\date{}\\maketitle\n"
         % ("" if shear else " (shear-free, $g=0$)"))
-    add(_MODEL % {"checked": doc.checked})
+    add(_MODEL % dict(_ACTUATION_TEXT[_kind(record)], checked=doc.checked))
     add("".join(body))
     add("\\end{document}\n")
     return "".join(doc.parts)
@@ -228,11 +256,10 @@ def _adjoint_section(record):
                + ".\n\\end{gather*}\n")
     corr = record["correspondence"]
     res = [corr.ode_residual] + [corr.bc_residuals[k] for k in sorted(corr.bc_residuals, key=str)]
-    out.append("With $\\psi = {\\phi^*}'$ and $\\phi$ the paper's adjoint (eq.~adjoint def: "
-               "$\\phi''''+\\mathcal{F}_c\\phi''-i\\omega\\phi=0$, $\\phi'(0)=\\phi''(0)=\\phi(1)="
-               "\\phi'''(1)+\\mathcal{F}_c\\phi'(1)=0$, $\\phi(0)=1$) the residuals of the adjoint "
+    out.append("With $\\psi = {\\phi^*}'$ and $\\phi$ %s the residuals of the adjoint "
                "equation and its boundary conditions reduce to %s.\n\n"
-               % ", ".join("$%s$" % tex(v) for v in res))
+               % (_ACTUATION_TEXT[_kind(record)]["adjoint"],
+                  ", ".join("$%s$" % tex(v) for v in res)))
     sc = record["secularity"]
     out.append("\\subsection*{Secularity condition}\nFor forcing $\\mathbf{f}^{(1)},\\dots,"
                "\\mathbf{f}^{(4)}$ (of eqs.~(a)--(d)) and tip forcing $\\mathbf{h}$, component by "

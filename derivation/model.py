@@ -7,7 +7,8 @@ same residuals serve the two-time expansion (d/dt -> d/dtau + delta^2 d/dT, eq. 
 
 Drag: resistive-force theory (I - c t t).(G z e_x - r_t) (eq. force and moment balances with the
 paper's 1/2 replaced by the symbol c).  With G = delta g (eq. g def) and F = Fc + delta^2 chi
-(eq. chi def).
+(eq. chi def).  The actuation is a follower force at the tip (eq. bcs tip) or a follower load
+of density ``load`` along the tangent, -load t per unit length in the force balance.
 
 >>> prob = problem(base_state(), d_t=lambda v: zero, shear_rate=0, tip_force=Fc)
 >>> all(x == 0 for eq in prob.equations.values() for x in eq)
@@ -61,12 +62,13 @@ def drag(t, u, anisotropy=c):
     return vsub(u, vscale(anisotropy * dot(t, u), t))
 
 
-def force_balance(F, t, r, r_t, shear_rate, anisotropy=c, flow=None):
-    """F_s + (I - c t t).(G z e_x - r_t) (eq. force and moment balances a).
+def force_balance(F, t, r, r_t, shear_rate, anisotropy=c, flow=None, load=0):
+    """F_s + (I - c t t).(G z e_x - r_t) - load t (eq. force and moment balances a).
 
     ``shear_rate`` = 0 builds no shear term at all (the shear-free problem).  ``flow``, if given,
     is the imposed velocity u at r (a 3-vector, e.g. from ``derivation.scenarios``) and replaces
-    G z e_x: F_s + (I - c t t).(u - r_t).
+    G z e_x: F_s + (I - c t t).(u - r_t).  ``load``: the density of a compressive follower load
+    along the tangent (0: none, the paper's problem builds no such term).
     """
     if flow is not None:
         rel = vsub(flow, r_t)
@@ -74,7 +76,8 @@ def force_balance(F, t, r, r_t, shear_rate, anisotropy=c, flow=None):
         rel = vscale(-1, r_t)
     else:
         rel = vsub(vscale(shear_rate * r[2], ex), r_t)
-    return vadd(d_s(F), drag(t, rel, anisotropy))
+    out = vadd(d_s(F), drag(t, rel, anisotropy))
+    return out if load == 0 else vsub(out, vscale(load, t))
 
 
 def moment_balance(M, t, F):
@@ -102,14 +105,15 @@ def tip_bcs(F, t, M, tip_force):
     return {"F1": vadd(at(F, 1), vscale(tip_force, at(t, 1))), "M1": at(M, 1)}
 
 
-def problem(fields, d_t, shear_rate, tip_force, anisotropy=c, flow=None):
+def problem(fields, d_t, shear_rate, tip_force, anisotropy=c, flow=None, load=0):
     """All residuals for ``fields`` (a ``Fields``); ``d_t`` maps a vector to its time derivative.
 
-    ``flow``: optional callable r -> imposed velocity u(r) (see :func:`force_balance`)."""
+    ``flow``: optional callable r -> imposed velocity u(r) (see :func:`force_balance`);
+    ``load``: the density of a distributed follower load (see :func:`force_balance`)."""
     r, t, F, M = fields.r, fields.t, fields.F, fields.M
     u = flow(r) if flow is not None else None
     eqs = {"a": geometric(r, t),
-           "b": force_balance(F, t, r, d_t(r), shear_rate, anisotropy, flow=u),
+           "b": force_balance(F, t, r, d_t(r), shear_rate, anisotropy, flow=u, load=load),
            "c": moment_balance(M, t, F),
            "d": constitutive(M, t)}
     bcs = wall_bcs(r, t)
@@ -117,6 +121,11 @@ def problem(fields, d_t, shear_rate, tip_force, anisotropy=c, flow=None):
     return Problem(eqs, inextensibility(t), bcs)
 
 
-def base_state(force=Fc):
-    """Vertical steady state r = s e_z, t = e_z, F = -F e_z, M = 0 (eq. base state)."""
-    return Fields(r=vscale(s, ez), t=ez, F=vscale(-force, ez), M=zero)
+def base_state(force=Fc, load=0):
+    """Vertical steady state r = s e_z, t = e_z, F = -(force + load (1 - s)) e_z, M = 0
+    (eq. base state; a tip force, a distributed load of density ``load``, or both).
+
+    >>> base_state(force=0, load=Fc).F
+    (0, 0, -Fc*(1 - s))
+    """
+    return Fields(r=vscale(s, ez), t=ez, F=vscale(-(force + load * (1 - s)), ez), M=zero)

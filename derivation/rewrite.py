@@ -3,13 +3,19 @@
 An expression in the fields (:mod:`derivation.symbols`) is put in a normal form: derivatives of
 order >= 4 eliminated with the ODEs, known boundary values applied, integrals split, integrated
 where exact and their variables renamed canonically, so equal expressions compare equal.  The
-ODEs and boundary values are read from :mod:`problem`.
+ODEs and boundary values are read from :mod:`problem`, for the actuation of the problem being
+derived: ``with using(problem):`` (or a function decorated with :func:`for_problem`) makes
+varphi, ell_c and the adjoint those of its actuation (a distributed load gives them the
+variable coefficient F (1 - s)); the paper's tip force is the default.
 
 >>> reduce(fd(varphi, 4, s))
 -Fc*Derivative(varphi(s), (s, 2)) - I*omega*varphi(s)
 """
 from __future__ import annotations
 
+import functools
+import inspect
+from contextlib import contextmanager
 from functools import lru_cache
 
 import sympy as sp
@@ -20,7 +26,8 @@ import problem as _problem
 
 from .symbols import FIELDS, _FUNC_CONJ, Fc, adjoint, conj, ell, fd, omega, p, q, s, varphi
 
-__all__ = ["reduce", "integrate", "vanishes", "is_zero_vector", "register_conjugate_pair"]
+__all__ = ["reduce", "integrate", "vanishes", "is_zero_vector", "register_conjugate_pair",
+           "using", "for_problem", "active_kind"]
 
 # integration variables: depth 1 is p, depth 2 is q, deeper ones get fresh real names
 _BOUND_NAMES = [p, q] + [Symbol(f"p{k}", real=True) for k in range(3, 8)]
@@ -45,14 +52,14 @@ def register_conjugate_pair(f, fc, bcs=None, ode=None):
     if ode:
         _ODES[f] = ode[0]
         _ODES[fc] = ode[1]
-    _fd_reduced.cache_clear()
+    _fd_reduced_in.cache_clear()
 
 
 
 # The linear problems (ODE and boundary values) are read from :mod:`problem`, the one place
 # that states them: varphi (eq. phi def text), ell_c (eq. lc problem) and the adjoint phi
 # (eq. adjoint def, the statement the secularity stage checks against what it derives).
-_PARAMETERS = {"F": Fc, "lambda": I * omega, "lambda*": -I * omega}
+_PARAMETERS = {"F": Fc, "lambda": I * omega, "lambda*": -I * omega, "s": s}
 
 
 def _coef(c):
@@ -69,14 +76,24 @@ def _source_derivative(source, m, x):
 
 
 def _ode_rule(f, problem):
-    """rule(k, x): f^(k)(x), k >= order, lowered with the problem's ODE differentiated k - order
-    times, f^(n) = source - sum_(j<n) a_j f^(j) (every lower value reduced in turn)."""
+    """rule(k, x): f^(k)(x), k >= order, lowered with the problem's ODE differentiated m = k - order
+    times by Leibniz' rule, f^(n+m) = source^(m) - sum_(j<n) sum_i C(m, i) a_j^(i) f^(j+m-i)
+    (a_j may depend on s; every lower value reduced in turn)."""
     n = problem.order
     coefs = [(j, _coef(a)) for j, a in enumerate(problem.ode[:-1]) if a]
 
     def rule(k, x):
-        src = _source_derivative(problem.source, k - n, sp.sympify(x))
-        return src - Add(*[a * _fd_reduced(f, j + k - n, x) for j, a in coefs])
+        m = k - n
+        x = sp.sympify(x)
+        src = _source_derivative(problem.source, m, x)
+        terms = []
+        for j, a in coefs:
+            for i in range(m + 1):
+                ai = sp.diff(a, s, i)
+                if ai == 0:
+                    break
+                terms.append(sp.binomial(m, i) * ai.subs(s, x) * _fd_reduced(f, j + m - i, x))
+        return src - Add(*terms)
     return rule
 
 
@@ -93,17 +110,80 @@ def _boundary_values(f, problem):
     return out
 
 
-_PROBLEM_OF = {varphi: _problem.MODE, ell: _problem.DEFLECTION, adjoint: _problem.ADJOINT}
+_FIELD_NAMES = {varphi: "varphi", ell: "ell", adjoint: "adjoint"}
+_DEFAULT_KIND = "tip-follower-force"
+#: actuation kind -> ({field: ODE rule}, {field: boundary values}, ell: its problem)
+_TABLES = {}
+#: the tables in force: the active actuation's theory fields plus fields registered by callers
 _ODES, _BCS = {}, {}
-for _f, _prob in _PROBLEM_OF.items():
-    for _g, _pr in ((_f, _prob), (_FUNC_CONJ[_f], _problem.conjugate_problem(_prob))):
-        _ODES[_g] = _ode_rule(_g, _pr)
-        _BCS[_g] = _boundary_values(_g, _pr)
+_ACTIVE = [_DEFAULT_KIND]
+
+
+def _tables(kind):
+    if kind not in _TABLES:
+        probs = _problem.linear_problems(kind)
+        odes, bcs = {}, {}
+        for f, name in _FIELD_NAMES.items():
+            prob = probs[name]
+            for g, pr in ((f, prob), (_FUNC_CONJ[f], _problem.conjugate_problem(prob))):
+                odes[g] = _ode_rule(g, pr)
+                bcs[g] = _boundary_values(g, pr)
+        _TABLES[kind] = (odes, bcs, probs["ell"])
+    return _TABLES[kind]
+
+
+def active_kind():
+    """The actuation kind whose linear problems ``reduce`` uses now."""
+    return _ACTIVE[-1]
+
+
+def _activate(kind):
+    odes, bcs, _ = _tables(kind)
+    _ODES.update(odes)
+    _BCS.update(bcs)
+
+
+@contextmanager
+def using(problem):
+    """Reduce with the linear problems of ``problem``'s actuation inside the block (a
+    :class:`problem.problems.Problem`, its ``Actuation`` or an actuation kind)."""
+    kind = getattr(getattr(problem, "actuation", problem), "kind", problem)
+    prev = _ACTIVE[-1]
+    if kind != prev:
+        _activate(kind)
+    _ACTIVE.append(kind)
+    try:
+        yield
+    finally:
+        _ACTIVE.pop()
+        if kind != prev:
+            _activate(prev)
+
+
+def for_problem(fn):
+    """Run ``fn`` inside :func:`using` its ``problem`` argument (its default if not given)."""
+    sig = inspect.signature(fn)
+    default = sig.parameters["problem"].default
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        bound = sig.bind_partial(*args, **kwargs).arguments
+        with using(bound.get("problem", default)):
+            return fn(*args, **kwargs)
+    return wrapper
+
+
+_activate(_DEFAULT_KIND)
+
+
+def _fd_reduced(f, k, x):
+    """k-th derivative of f at x with order >= 4 eliminated and boundary values applied."""
+    return _fd_reduced_in(_ACTIVE[-1], f, k, x)
 
 
 @lru_cache(maxsize=None)
-def _fd_reduced(f, k, x):
-    """k-th derivative of f at x with order >= 4 eliminated and boundary values applied."""
+def _fd_reduced_in(kind, f, k, x):
+    # the actuation kind is part of the key: the same field has other rules under another load
     if k >= 4 and f in _ODES:
         return expand(_ODES[f](k, x))
     if not isinstance(x, Symbol):
@@ -252,12 +332,23 @@ def _is_ell3(a):
 
 
 def _ell3_value(a):
-    # eq. (ellc relation): ell_c''' + Fc ell_c' = (x^2 - 1)/2 + Fc ell_c'(1)
+    # eq. (ellc relation), the first integral of ell'''' + a(s) ell'' = source for a'' = 0:
+    # (ell''' + a ell' - a' ell)' = ell'''' + a ell'' (tip force: ell_c''' + Fc ell_c' =
+    # (x^2 - 1)/2 + Fc ell_c'(1)), integrated from the tip
     if isinstance(a, Subs):
         x = a.point[0]
     else:
         x = _field_derivative(a)[2]
-    return (x**2 - 1) / 2 + Fc * fd(ell, 1, 1) - Fc * _fd_reduced(ell, 1, x)
+    prob = _tables(_ACTIVE[-1])[2]
+    if any(prob.ode[k] for k in (0, 1, 3)) or _problem.degree_in_s(prob.ode[2]) > 1:
+        raise ValueError(f"{prob.name}: no first integral of the form ell''' + a ell' - a' ell")
+    A = _coef(prob.ode[2])
+    Ap = sp.diff(A, s)
+    src = Add(*[sp.Rational(c.numerator, c.denominator) * (x ** (i + 1) - 1) / (i + 1)
+                for i, c in enumerate(prob.source) if c])
+    tip = fd(ell, 3, 1) + A.subs(s, 1) * fd(ell, 1, 1) - Ap.subs(s, 1) * fd(ell, 0, 1)
+    tip = tip.xreplace({fd(ell, 3, 1): _fd_reduced(ell, 3, 1), fd(ell, 0, 1): _fd_reduced(ell, 0, 1)})
+    return src + tip - A.subs(s, x) * _fd_reduced(ell, 1, x) + Ap.subs(s, x) * _fd_reduced(ell, 0, x)
 
 
 def _canon_bound(e, depth=0, outer=()):

@@ -15,14 +15,17 @@ secularity condition, amplitude equation) is the same code for every problem.
   the forcing (it reads e^(i (Omega - omega) t) on the physical diagonal tau = t, T = eps t), so
   u_x = delta^(2p) h z (E P + 1/(E P))/2.  The oscillatory shear has p = 3/2.
 
-The tip load is translated the same way from :class:`problem.problems.Actuation`:
-F = Fc + eps^p chi = Fc + delta^(2p) chi (eq. chi def, p = 1).
+The actuation is translated the same way from :class:`problem.problems.Actuation`:
+F = Fc + eps^p chi = Fc + delta^(2p) chi (eq. chi def, p = 1), a force at the tip
+(:func:`tip_force`) or a load density along the tangent (:func:`load_density`); the other is 0.
 
 >>> from problem.problems import get
 >>> ux(get("oscillatory-shear"))
 delta**3*h*z*(E*P + 1/(E*P))/2
 >>> ux(get("steady+oscillatory")), ux(get("shear-free")), tip_force(get("steady-shear"))
 (delta**3*h*z*(E*P + 1/(E*P))/2 + delta*g*z, 0, Fc + chi*delta**2)
+>>> tip_force(get("distributed-load")), load_density(get("distributed-load"))
+(0, Fc + chi*delta**2)
 """
 from __future__ import annotations
 
@@ -34,7 +37,8 @@ from problem import problems
 
 from .symbols import E, delta
 
-__all__ = ["NotDerivable", "check", "reduced", "profile", "ux", "flow", "tip_force", "harmonic_flow",
+__all__ = ["NotDerivable", "check", "reduced", "profile", "ux", "flow", "tip_force", "load_density",
+           "base_state", "harmonic_flow",
            "h", "P", "Go", "detuning", "Ef", "z"]
 
 #: reduced oscillatory-shear amplitude (G_o = eps^(3/2) h)
@@ -50,7 +54,7 @@ z = sp.Symbol("z", real=True)
 
 #: what the derivation's code handles (solutions.py builds the O(eps^1/2) deflection of a steady
 #: flow g at eps^(1/2); a harmonic flow must first force the O(eps^3/2) problem)
-_ACTUATIONS = ("tip-follower-force",)
+_ACTUATIONS = ("tip-follower-force", "distributed-follower-load")
 _DRAGS = ("resistive-force",)
 _ORDERS = (1,)
 
@@ -119,11 +123,38 @@ def flow(problem):
     return lambda r: (u.subs(z, r[2]), sp.S.Zero, sp.S.Zero)
 
 
-def tip_force(problem) -> sp.Expr:
-    """The tip follower force F = Fc + delta^(2p) chi of the actuation (eq. chi def)."""
+def _actuation_parameter(problem) -> sp.Expr:
     a = problem.actuation
     power = 2 * sp.Rational(a.eps_power.numerator, a.eps_power.denominator)
     return sp.Symbol(a.threshold, positive=True) + delta ** power * sp.Symbol(a.reduced, positive=True)
+
+
+def tip_force(problem) -> sp.Expr:
+    """The tip follower force F = Fc + delta^(2p) chi of the actuation (eq. chi def), 0 when the
+    filament is loaded along its length instead."""
+    if problem.actuation.kind != "tip-follower-force":
+        return sp.S.Zero
+    return _actuation_parameter(problem)
+
+
+def load_density(problem) -> sp.Expr:
+    """The density F = Fc + delta^(2p) chi of a distributed follower load (force per length
+    along the tangent), 0 for the tip force."""
+    if problem.actuation.kind != "distributed-follower-load":
+        return sp.S.Zero
+    return _actuation_parameter(problem)
+
+
+def base_state(problem):
+    """The straight filament at the threshold (delta = 0) under the problem's actuation.
+
+    >>> from problem.problems import get
+    >>> base_state(get("distributed-load")).F
+    (0, 0, -Fc*(1 - s))
+    """
+    from . import model
+    return model.base_state(force=tip_force(problem).subs(delta, 0),
+                            load=load_density(problem).subs(delta, 0))
 
 
 def harmonic_flow(problem):

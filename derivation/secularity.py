@@ -7,9 +7,11 @@ and h in the tip force condition, is
     r' - t = f1,   F' - i omega r = f2,   M' + Fc e_z x t + e_z x F = f3,   M - e_z x t' = f4,
     r(0) = t(0) = 0,   F(1) + Fc t(1) = h,   M(1) = 0,
 
-for the fundamental harmonic e^{i omega tau}. :func:`horizontal_operator` eliminates t, F, M
+for the fundamental harmonic e^{i omega tau} (under a distributed follower load the straight
+filament's compression Fc becomes a(s) = Fc (1 - s) and the tip force 0; the system is read from
+the expansion, not typed). :func:`horizontal_operator` eliminates t, F, M
 symbolically, leaving a scalar fourth-order operator L acting on each horizontal component of r
-with boundary conditions for r. :func:`lagrange_identity` integrates ``psi L[r]`` by parts
+(coefficients that may depend on s) with boundary conditions for r. :func:`lagrange_identity` integrates ``psi L[r]`` by parts
 (:func:`integrate_by_parts`), giving the formal adjoint L* and the boundary concomitant.
 :func:`adjoint_problem` requires the coefficients of the boundary values of r that the problem
 leaves free to vanish and solves the resulting linear equations for the adjoint boundary
@@ -29,6 +31,7 @@ import sympy as sp
 from problem import problems
 
 from . import symbols as _symbols
+from .rewrite import using
 from .symbols import Fc, fd, omega, reduce, s
 
 #: The paper's adjoint eigenfunction phi(s) (eq. adjoint def, normalised by phi(0) = 1) and its
@@ -120,13 +123,14 @@ def derivative_coefficients(expr, f, var=None):
 # ---------------------------------------------------------------------------------------------
 @dataclass
 class OperatorProblem:
-    """L[r_j] = rhs_j (j = x, y) with constant-coefficient L = sum_k coeffs[k] d^k/ds^k, and BCs."""
+    """L[r_j] = rhs_j (j = x, y) with L = sum_k coeffs[k](s) d^k/ds^k, and BCs."""
 
     r: tuple                      # (r_x(s), r_y(s))
-    coeffs: dict                  # {k: a_k}
+    coeffs: dict                  # {k: a_k} (constants, or polynomials in s)
     rhs: tuple                    # forcing of each component, in f1..f4 (no h)
     bcs: dict                     # {boundary value of r_j^(k) at 0 or 1: value in f's and h}
     forcing: dict = field(default_factory=dict)   # name -> generic vector / h symbols
+    problem: object = problems.DEFAULT            # the problem whose expansion it comes from
 
     def apply(self, u):
         """L[u]."""
@@ -217,7 +221,8 @@ def horizontal_operator(source: str = "expansion", problem=problems.DEFAULT) -> 
         ode = sp.expand(odes[j] / lead)
         own = derivative_coefficients(ode, r[j])
         other = derivative_coefficients(ode, r[1 - j])
-        if own != coeffs or other:
+        if set(own) != set(coeffs) or other \
+                or any(sp.expand(own[k] - coeffs[k]) != 0 for k in coeffs):
             raise AssertionError("horizontal operator is not the same diagonal operator on x and y")
         rhs.append(sp.expand(-(ode - sum(a * r[j].diff(s, k) for k, a in coeffs.items()))))
 
@@ -247,7 +252,8 @@ def horizontal_operator(source: str = "expansion", problem=problems.DEFAULT) -> 
         if val != var:  # linsolve leaves unfixed values as themselves
             bcs[back[var]] = sp.expand(val.xreplace(back))
     forcing = {"f1": f1, "f2": f2, "f3": f3, "f4": f4, "h": h, "t": full}
-    return OperatorProblem(r=(r[0], r[1]), coeffs=coeffs, rhs=tuple(rhs), bcs=bcs, forcing=forcing)
+    return OperatorProblem(r=(r[0], r[1]), coeffs=coeffs, rhs=tuple(rhs), bcs=bcs, forcing=forcing,
+                           problem=problem if source == "expansion" else problems.DEFAULT)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -266,7 +272,8 @@ class LagrangeIdentity:
 
 
 def lagrange_identity(coeffs: dict, psi=None, r=None) -> LagrangeIdentity:
-    """Integrate psi L[r] by parts term by term (:func:`integrate_by_parts`).
+    """Integrate psi L[r] by parts term by term (:func:`integrate_by_parts`): each a_k psi r^(k)
+    as (a_k psi) r^(k), so L* = sum_k (-1)^k d^k/ds^k (a_k .) also for coefficients a_k(s).
 
     >>> li = lagrange_identity({0: I * omega, 2: Fc, 4: 1})
     >>> li.adjoint_coeffs
@@ -278,11 +285,21 @@ def lagrange_identity(coeffs: dict, psi=None, r=None) -> LagrangeIdentity:
     adj = {}
     concomitant = sp.Integer(0)
     for k, a in coeffs.items():
-        bt, integrand = integrate_by_parts(psi, r, k)
-        boundary += a * bt
-        adj[k] = adj.get(k, 0) + a * (-1) ** k
-        concomitant += a * sum((-1) ** j * psi.diff(s, j) * r.diff(s, k - 1 - j) for j in range(k))
-    return LagrangeIdentity(psi=psi, r=r, adjoint_coeffs={k: sp.simplify(b) for k, b in sorted(adj.items())},
+        if not sp.sympify(a).has(s):
+            bt, integrand = integrate_by_parts(psi, r, k)
+            boundary += a * bt
+            adj[k] = adj.get(k, 0) + a * (-1) ** k
+            concomitant += a * sum((-1) ** j * psi.diff(s, j) * r.diff(s, k - 1 - j)
+                                   for j in range(k))
+            continue
+        # (a psi)^(k) = sum_j C(k, j) a^(k-j) psi^(j): the adjoint gains lower derivatives
+        bt, integrand = integrate_by_parts(a * psi, r, k)
+        boundary += bt
+        for j in range(k + 1):
+            adj[j] = adj.get(j, 0) + (-1) ** k * sp.binomial(k, j) * sp.diff(a, s, k - j)
+        concomitant += sum((-1) ** j * (a * psi).diff(s, j) * r.diff(s, k - 1 - j) for j in range(k))
+    adj = {k: sp.simplify(b) for k, b in sorted(adj.items())}
+    return LagrangeIdentity(psi=psi, r=r, adjoint_coeffs={k: b for k, b in adj.items() if b != 0},
                             boundary=sp.expand(boundary), concomitant=sp.expand(concomitant))
 
 
@@ -314,6 +331,11 @@ def adjoint_problem(operator: OperatorProblem | None = None) -> AdjointProblem:
     psi(0) = 0
     """
     op = horizontal_operator() if operator is None else operator
+    with using(op.problem):
+        return _adjoint_problem(op)
+
+
+def _adjoint_problem(op):
     psi = sp.Function("psi")(s)
     rx = op.r[0]
     li = lagrange_identity(op.coeffs, psi, rx)
@@ -371,6 +393,11 @@ def solvability(ap: AdjointProblem | None = None) -> Solvability:
     -h_x*psi(1)
     """
     ap = adjoint_problem() if ap is None else ap
+    with using(ap.operator.problem):
+        return _solvability(ap)
+
+
+def _solvability(ap):
     op, psi = ap.operator, ap.psi
     forcing_funcs = [c for name in ("f1", "f2", "f3", "f4") for c in op.forcing[name][:2]]
     integrands, boundaries = [], []
@@ -384,6 +411,11 @@ def solvability(ap: AdjointProblem | None = None) -> Solvability:
         rhs = sp.expand(op.rhs[j])
         for fcomp in forcing_funcs:
             for k, c in derivative_coefficients(rhs, fcomp).items():
+                if c.has(s):     # a variable coefficient moves with psi
+                    bt, moved = integrate_by_parts(c * psi, fcomp, k)
+                    integrand += moved
+                    boundary += bt
+                    continue
                 bt, moved = integrate_by_parts(psi, fcomp, k)
                 integrand += c * moved
                 boundary += c * bt
@@ -453,15 +485,27 @@ def phi_correspondence(ap: AdjointProblem | None = None) -> Correspondence:
     (0, {0}, 0)
     """
     ap = adjoint_problem() if ap is None else ap
+    with using(ap.operator.problem):
+        return _phi_correspondence(ap)
+
+
+def _phi_correspondence(ap):
     to_phi = lambda e: psi_to_phi(e, ap.psi)  # noqa: E731
     ode = reduce_adjoint(to_phi(ap.ode))
     bcs = {}
     for k, v in ap.bcs.items():
         bcs[k] = reduce_adjoint(to_phi(sp.expand(k - v)))
-    # Converse: K(1) = (phi*)^(4)(1) + Fc (phi*)''(1) + i omega phi*(1) with (phi*)^(k) = psi^(k-1)
-    # and phi*(1) = 0 by construction.
+    # Converse, for L = d^4 + a(s) d^2 + i omega (a = Fc for the tip force): with chi = phi*,
+    # K = chi'''' + a chi'' + a' chi' + i omega chi has K' = L*[chi'] (a'' = 0), so
+    # K(1) = psi'''(1) + a(1) psi'(1) + a'(1) psi(1) + i omega chi(1), and chi(1) = 0 by
+    # construction.
+    coeffs = ap.operator.coeffs
+    if set(coeffs) != {0, 2, 4} or sp.diff(coeffs[2], s, 2) != 0:
+        raise AssertionError(f"no first integral K for the operator {coeffs}")
+    a = coeffs[2]
     psi = ap.psi
-    K1 = at(psi.diff(s, 3), 1) + Fc * at(psi.diff(s, 1), 1)
+    K1 = at(psi.diff(s, 3), 1) + a.subs(s, 1) * at(psi.diff(s, 1), 1) \
+        + sp.diff(a, s).subs(s, 1) * at(psi, 1)
     K1 = sp.expand(K1.xreplace(ap.bcs))
     return Correspondence(ode_residual=ode, bc_residuals=bcs, converse_constant=K1)
 
@@ -512,6 +556,11 @@ def secularity_condition(sv: Solvability | None = None) -> SecularityCondition:
     (Derivative(adjointc(s), s), Derivative(adjointc(s), (s, 2)), {0: -Subs(Derivative(adjointc(s), s), s, 1)})
     """
     sv = solvability() if sv is None else sv
+    with using(sv.adjoint.operator.problem):
+        return _secularity_condition(sv)
+
+
+def _secularity_condition(sv):
     op = sv.adjoint.operator
     to_phi = lambda e: reduce_adjoint(psi_to_phi(e, sv.psi))  # noqa: E731
     kernels, ends, tips = [], [], []

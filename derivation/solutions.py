@@ -5,7 +5,9 @@ substitution back into the order's equations, constraint and boundary conditions
 
 * O(eps^1/2) (eqs. sol 1/2, sol 1/2 G): whirling r^W = W varphi E + c.c. with t = r_s, M from the
   constitutive relation and F from the moment balance; deflection r^G = g ell_c e_x with t, M
-  likewise and F^G by integrating the force balance from the tip condition.
+  likewise and F^G by integrating the force balance from the tip condition.  The straight
+  filament's force F_0 (-Fc e_z under the tip force, -Fc (1 - s) e_z under a distributed load)
+  and the tip load come from the problem's actuation (``derivation.scenarios``).
 * O(eps) (eqs. sol1 WW, t1 GW GG, r1 GW GG, M1 GW GG, F1 GW GG): forcing R(2)..R(5) split by
   origin (WW, GW, GG; "chi" for the tip term -chi e_z); the horizontal parts of the forcing are
   shown to vanish, so the particular solution is vertical: t_z from the constraint, r by
@@ -31,9 +33,10 @@ from sympy import Add, Function, S, Symbol, expand
 
 from problem import problems
 
-from . import expansion
+from . import expansion, scenarios
 from .model import Fields
-from .symbols import (E, Fc, W, Wc, chi, conj, cross, d_s, ell, ex, ez, fd, g, integrate, p,
+from .rewrite import for_problem
+from .symbols import (E, W, Wc, chi, conj, cross, d_s, delta, ell, ex, ez, fd, g, integrate, p,
                       reduce, s, vadd, vanishes, varphi, vscale, w_degree, zero)
 
 __all__ = ["DerivationError", "PARTS", "FUNDAMENTAL_PARTS", "leading", "first_order_forcing",
@@ -56,31 +59,37 @@ def total(parts):
 
 
 # --- O(eps^1/2) ------------------------------------------------------------------------------
+@for_problem
 @lru_cache(maxsize=None)
 def _leading(problem):
     o = expansion.order(1, problem)
     parts = {}
     # whirling: r = W varphi E + c.c. (eq. phi def text), t from eq. (a), M from eq. (d),
-    # F from the moment balance (c): e_z x F = -(M_s + Fc e_z x t) for horizontal F
+    # F from the moment balance (c): e_z x F = -(M_s + t x F_0) for horizontal F
     mode = fd(varphi, 0, s) * E
     r = vadd(vscale(mode, W), vscale(conj(mode), Wc))
-    parts["W"] = _complete_horizontal(o, r, force_from="moment")
+    parts["W"] = _complete_horizontal(o, r, "moment", problem)
     if problem.steady_shear:
-        parts["G"] = _complete_horizontal(o, vscale(g * ell(s), ex), force_from="tip")
+        parts["G"] = _complete_horizontal(o, vscale(g * ell(s), ex), "tip", problem)
     return parts
 
 
-def _complete_horizontal(o, r, force_from):
+def _tip_load(problem):
+    """The tip follower force at the threshold (Fc, or 0 under a distributed load)."""
+    return scenarios.tip_force(problem).subs(delta, 0)
+
+
+def _complete_horizontal(o, r, force_from, problem):
     """t, M, F for a horizontal O(eps^1/2) displacement r (see module docstring)."""
     t = d_s(r)
     M = cross(ez, d_s(t))
     if force_from == "moment":
-        lhs = vadd(d_s(M), vscale(Fc, cross(ez, t)))
+        lhs = vadd(d_s(M), cross(t, scenarios.base_state(problem).F))
         F = cross(ez, lhs)  # e_z x (e_z x F) = -F for horizontal F
     else:
-        # integrate the force balance (b) from the tip condition F + Fc t = 0 (steady part)
+        # integrate the force balance (b) from the tip condition F + F_tip t = 0 (steady part)
         Fprime = _solve_force_derivative(o, Fields(r, t, zero, M), o.equations["b"].forcing)
-        tip = tuple(-Fc * x.subs(s, 1) for x in t)
+        tip = tuple(-_tip_load(problem) * x.subs(s, 1) for x in t)
         F = tuple(tip[i] - _int_from(Fprime[i], s, 1) for i in range(3))
     return Fields(r, t, tuple(expand(reduce(x)) for x in F), M)
 
@@ -101,6 +110,7 @@ def leading(problem=problems.DEFAULT):
     return dict(parts)
 
 
+@for_problem
 @lru_cache(maxsize=None)
 def _checked_leading(problem):
     check_order(1, total(_leading(problem)), {}, problem)
@@ -108,6 +118,7 @@ def _checked_leading(problem):
 
 
 # --- checks ----------------------------------------------------------------------------------
+@for_problem
 def check_order(k, sol, lower, problem=problems.DEFAULT, label="", forcing=None):
     """Raise ``DerivationError`` unless ``sol`` solves the O(delta^k) problem given ``lower``
     (or, if given, the forcing dict ``forcing`` in the layout of ``expansion.forcing``)."""
@@ -168,6 +179,7 @@ def split_parts(expr):
     return _split_by_origin(expr, PARTS, _first_order_origin, "O(eps)")
 
 
+@for_problem
 @lru_cache(maxsize=None)
 def _first_order_forcing(problem):
     lower = {1: total(_leading(problem))}
@@ -218,6 +230,7 @@ def _solve_force_derivative(o, fields, forcing_b):
     return tuple(sol[0][y] for y in ph)
 
 
+@for_problem
 @lru_cache(maxsize=None)
 def _first_order(problem):
     o = expansion.order(2, problem)
@@ -242,7 +255,7 @@ def _first_order(problem):
         M = tuple(reduce(msol[m]) for m in Ms)
         # F: vertical, dF_z/ds from the force balance, integrated from the tip (bcs 1 c)
         Fp = _solve_force_derivative(o, Fields(r, t, zero, M), R["R2"])
-        tipF = tuple(R["tip"][i] - Fc * t[i].subs(s, 1) for i in range(3))
+        tipF = tuple(R["tip"][i] - _tip_load(problem) * t[i].subs(s, 1) for i in range(3))
         F = tuple(reduce(tipF[i] - _int_from(Fp[i], s, 1)) for i in range(3))
         if not (vanishes(F[0]) and vanishes(F[1])):
             raise DerivationError(f"O(eps) force ({part}) is not vertical")
@@ -250,6 +263,7 @@ def _first_order(problem):
     return sols
 
 
+@for_problem
 @lru_cache(maxsize=None)
 def _checked_first_order(problem):
     sols = _first_order(problem)
@@ -276,6 +290,7 @@ def first_order(problem=problems.DEFAULT):
 
 
 # --- O(eps^3/2) ------------------------------------------------------------------------------
+@for_problem
 @lru_cache(maxsize=None)
 def _fundamental(problem):
     lower = {1: total(_leading(problem)), 2: total(_first_order(problem))}
@@ -294,6 +309,7 @@ def _fundamental(problem):
     return out
 
 
+@for_problem
 def fundamental_forcing(problem=problems.DEFAULT):
     """E^1 coefficients of the O(eps^3/2) forcing (eqs. fk def, h forcing, f decomp).
 
@@ -343,6 +359,7 @@ def _split_fundamental(expr):
                             "O(eps^3/2) fundamental")
 
 
+@for_problem
 def fundamental_parts(problem=problems.DEFAULT):
     """``fundamental_forcing`` split by origin: {"f2", "f3", "f4", "h": {part: vector}} with
     parts "dW" (the (I - e_z e_z/2).dr/dT term), "chi", "WWW", "GGW" (eq. S terms)."""

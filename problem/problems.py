@@ -86,12 +86,9 @@ class Actuation:
     units: str = "B/L^2"
     meaning: str = "follower force at the tip"
 
-    def __post_init__(self):
-        if self.kind not in ACTUATION_KINDS:
-            raise ValueError(f"unknown actuation kind {self.kind!r} (known: {', '.join(ACTUATION_KINDS)})")
 
-
-#: the actuations a problem may have (each stage says which of them it has code for)
+#: the actuations the project knows (each stage says which of them it has code for, and refuses
+#: any other kind in one line)
 ACTUATION_KINDS = ("tip-follower-force", "distributed-follower-load")
 
 
