@@ -128,6 +128,10 @@ def _run(parser):
         problem = problem_setup(args, "run", [args.G])
         base, starts = run_request(args)
         base["c"] = problem.c
+        base["actuation"] = problem.actuation
+        if problem.actuation != runs.model.TIP:
+            # the compiled residual (residual.c) has the tip follower force only
+            base["stepper"] = "reference"
         if any(start == "prediction" for start, _ in starts):
             raise UsageError("the start 'prediction' is the amplitude equation's state, which "
                              "the validation stage supplies: python -m validation run --starts "
@@ -157,6 +161,11 @@ def _run(parser):
         from . import report
         data = report.describe(results[0], check, others=results[1:])
         text = report.describe_text(data)
+        data["scenario"] = problem.name
+        data["load"] = problem.load
+        if problem.actuation != runs.model.TIP:
+            text = (f"{problem.name}: {problem.load}; the numpy reference stepper "
+                    "(the compiled one has the tip force only)\n" + text)
         if refined is not None:
             data["refined"] = refined
             text += "\n" + refined_text(refined)

@@ -13,7 +13,7 @@ import numpy as np
 from .cli import (MAX_N, MIN_N, Report, UsageError, bounded_float, bounded_floats, drag, resolution,
                   subcommand)
 from .coefficients import MEANING, NAMES, coefficients, significant
-from .model import FORCE_MAX, G_MAX_CONTINUATION, G_MAX_STEADY, TIP
+from .model import DISTRIBUTED, FORCE_MAX, G_MAX_CONTINUATION, G_MAX_STEADY, TIP
 from .setup import Unsupported, refusal, setup
 
 #: the problem every subcommand answers by default (``--scenario NAME``)
@@ -75,16 +75,25 @@ def problem_setup(args, command, G=()):
         raise UsageError(why)
     if getattr(args, "drag", "absent") is None:
         args.drag = s.c
+    if getattr(args, "N", "absent") is None:
+        args.N = N_DEFAULT[s.actuation]
     return s
 
 
-def _common(parser, N_default=32):
+#: the default resolution of each actuation: the distributed load's modes (entire functions, not
+#: exponential polynomials) need more nodes for the same digits (measured: xi to 3e-13 at N = 40
+#: against N_check = 30, 3e-10 at N = 32 against 24)
+N_DEFAULT = {TIP: 32, DISTRIBUTED: 40}
+
+
+def _common(parser, N_default=None):
     parser.add_argument("--drag", type=drag, default=None, metavar="C",
                         help="drag anisotropy c of the resistive-force law (I - c t t), in [0, 1); "
                              "default the problem's (1/2, the paper's, for every registered one)")
     parser.add_argument("--N", type=resolution, default=N_default,
-                        help=f"Chebyshev resolution in s (default {N_default}); the error estimate "
-                             "compares with N_check = 3N/4")
+                        help=f"Chebyshev resolution in s (default {N_DEFAULT[TIP]}; "
+                             f"{N_DEFAULT[DISTRIBUTED]} for the distributed load); the error "
+                             "estimate compares with N_check = 3N/4")
 
 
 def _independent_checks(c, N):

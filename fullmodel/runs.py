@@ -88,15 +88,16 @@ def companion_resolution(N: int) -> int:
 
 
 @functools.lru_cache(maxsize=16)
-def own_scales(N: int, c: float = DRAG_C) -> OwnScales:
-    """:class:`OwnScales` of the full model at resolution N, drag c (cached)."""
+def own_scales(N: int, c: float = DRAG_C, actuation: str = model.TIP) -> OwnScales:
+    """:class:`OwnScales` of the full model at resolution N, drag c (cached); ``actuation`` the
+    follower load's kind (``model.ACTUATIONS``)."""
     from .normalform import alpha_beta
     from .stability import shear_rate2, threshold_G0
-    Fc, omega, gamma = threshold_G0(N, c)
-    Fc_lo, omega_lo, _ = threshold_G0(companion_resolution(N), c)
-    _, beta = alpha_beta(N, Fc, c)
-    xi_par = -shear_rate2(N, Fc, c, "in")[2]
-    xi_perp = -shear_rate2(N, Fc, c, "out")[2]
+    Fc, omega, gamma = threshold_G0(N, c, actuation=actuation)
+    Fc_lo, omega_lo, _ = threshold_G0(companion_resolution(N), c, actuation=actuation)
+    _, beta = alpha_beta(N, Fc, c, actuation)
+    xi_par = -shear_rate2(N, Fc, c, "in", actuation=actuation)[2]
+    xi_perp = -shear_rate2(N, Fc, c, "out", actuation=actuation)[2]
     return OwnScales(N=int(N), c=float(c), Fc=float(Fc), omega=float(omega), gamma=complex(gamma),
                      beta=complex(beta), xi_par=complex(xi_par), xi_perp=complex(xi_perp),
                      Fc_error=max(abs(Fc - Fc_lo), 1e-14 * Fc),
@@ -104,7 +105,7 @@ def own_scales(N: int, c: float = DRAG_C) -> OwnScales:
 
 
 def linear_rate(N: int, force: float, G: float, c: float = DRAG_C, planar: bool = False,
-                u=None) -> dict:
+                u=None, actuation: str = model.TIP) -> dict:
     """Rightmost eigenvalue lambda of the steady state at (force, G) and its discretisation error.
 
     Perturbations e^{lambda t} x of the steady state solve (J + lambda B) x = 0 (``stability``);
@@ -118,10 +119,10 @@ def linear_rate(N: int, force: float, G: float, c: float = DRAG_C, planar: bool 
     out = {}
     Nc = companion_resolution(N)
     for n in (N, Nc):
-        un = u if (n == N and u is not None) else newton_steady(n, force, G, c)
+        un = u if (n == N and u is not None) else newton_steady(n, force, G, c, actuation=actuation)
         lams = {}
         for b in (("in",) if planar else ("in", "out")):
-            J, B = pencil(un, force, G, c, b)
+            J, B = pencil(un, force, G, c, b, actuation)
             lams[b] = eigenvalues(J, B, k=6, ncomp=block_components(b))
         out[n] = (un, lams)
     u_hi, hi = out[N]
@@ -160,7 +161,7 @@ def quarter_turn(v: np.ndarray) -> np.ndarray:
     return out.reshape(-1)
 
 
-def linear_modes(N: int, Fc: float, omega: float, c: float = DRAG_C):
+def linear_modes(N: int, Fc: float, omega: float, c: float = DRAG_C, actuation: str = model.TIP):
     """(lambda, v_x, v_y): the neutral modes of the straight state at Fc, tip displacement e_x, e_y.
 
     Perturbations e^{lambda t} v of R(u, u_t) = 0 solve (dR/du) v + lambda (dR/du_t) v = 0 with
@@ -169,8 +170,8 @@ def linear_modes(N: int, Fc: float, omega: float, c: float = DRAG_C):
     the eigenvalue nearest i omega is taken, v_x scaled to r(1) = e_x (its r part is varphi(s) e_x
     of eq. (phi def text), varphi(1) = 1) and v_y = its quarter turn.
     """
-    u0 = model.straight_state(N, Fc)
-    J, E = model.jacobians(u0, np.zeros_like(u0), Fc, 0.0, c)
+    u0 = model.straight_state(N, Fc, actuation)
+    J, E = model.jacobians(u0, np.zeros_like(u0), Fc, 0.0, c, actuation)
     idx = model.block_indices(N, "in")
     lam, V = sla.eig(J[np.ix_(idx, idx)], -E[np.ix_(idx, idx)])
     ok = np.isfinite(lam)
@@ -230,7 +231,8 @@ def exact_whirling(N: int, dF: float, scales: OwnScales | None = None, c: float 
 
 
 def project_consistent(u: np.ndarray, force: float, G: float, c: float = DRAG_C,
-                       tol: float = 1e-13, max_iter: int = 20) -> np.ndarray:
+                       tol: float = 1e-13, max_iter: int = 20,
+                       actuation: str = model.TIP) -> np.ndarray:
     """Put a state on the algebraic part of the DAE: every row without u_t holds.
 
     The rows without u_t are the r, t, M equations, their wall/tip conditions and the tip
@@ -243,8 +245,8 @@ def project_consistent(u: np.ndarray, force: float, G: float, c: float = DRAG_C,
     zero = np.zeros_like(u)
     target = u[free_F].copy()
     for _ in range(max_iter):
-        R = model.residual(u, zero, force, G, c)
-        J = model.jacobian_u(u, zero, force, G, c)
+        R = model.residual(u, zero, force, G, c, actuation)
+        J = model.jacobian_u(u, zero, force, G, c, actuation)
         R[free_F] = u[free_F] - target
         J[free_F] = 0
         J[free_F, free_F] = 1
@@ -296,6 +298,8 @@ class RunConfig:
     sense: int = 1                   # +1 the start as given, -1 its mirror image (y -> -y)
     kick: float = 0.005              # relative size of the symmetry-breaking kick ("prediction")
     c: float = DRAG_C
+    actuation: str = model.TIP       # the follower load's kind (model.ACTUATIONS); the
+                                     # distributed one has the "reference" stepper only
     check: bool = False              # discretisation check: continue the settled run at N - 2
                                      # and at 2/3 of the steps per period (see run)
     linear_answer: bool = True       # a linearly stable steady state is answered from its
@@ -365,8 +369,11 @@ def run_stepper(N: int, force: float, G: float, cfg: RunConfig, h: float):
     Jacobian policy) for the problem at (force, G), and the xz block's indices when cfg.planar
     (None: the whole space), typed once for :func:`_settle` and :func:`sample_states`."""
     from .compiled import make_stepper
+    if cfg.actuation != model.TIP and cfg.stepper != "reference":
+        raise ValueError(f"the {cfg.stepper} stepper has the tip follower force only; the "
+                         f"{cfg.actuation} needs stepper='reference'")
     idx = planar_restriction(N) if cfg.planar else None
-    res, jac = _problem(force, G, cfg.c, N, idx)
+    res, jac = _problem(force, G, cfg.c, N, idx, cfg.actuation)
     stepper = make_stepper(cfg.stepper, N, force, G, cfg.c, idx, res, jac, h,
                            newton_tol=cfg.newton_tol, weights=_weights(N, idx),
                            jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
@@ -511,12 +518,12 @@ def _settling_uncertainty(verdict: dict, X_steady, nus: float, omega: float) -> 
 def _check_run(base: dict, N: int, spp: int, dF: float, G: float, cfg: RunConfig, u, ut,
                amp_floor: float, nus: float) -> dict:
     """The settled run continued at another resolution (N, spp): its observables and settling."""
-    own = own_scales(N, cfg.c)
+    own = own_scales(N, cfg.c, cfg.actuation)
     force = own.Fc + dF
     if N != base["N"]:
         u = _resample_state(u, base["N"], N)
         ut = _resample_state(ut, base["N"], N)
-        u = project_consistent(u, force, G, cfg.c)
+        u = project_consistent(u, force, G, cfg.c, actuation=cfg.actuation)
     s = _settle(u, ut, N, spp, force, G, cfg, own.omega, amp_floor, nus, cfg.t_end)
     v = s["verdict"].as_dict()
     return {"N": N, "steps_per_period": spp, "state": v["state"], "settled": v["settled"],
@@ -559,10 +566,10 @@ def run(dF: float, G: float, cfg: RunConfig | None = None, start_amplitude=None,
         raise ComparisonUnavailable("the start 'prediction' is the amplitude equation's state, "
                                     "which the validation stage supplies: python -m validation "
                                     "run --starts prediction")
-    own = own_scales(N, c)
+    own = own_scales(N, c, cfg.actuation)
     force = own.Fc + dF
     in_plane_only = cfg.planar or cfg.planar_start or cfg.start == "in-plane"
-    lin = linear_rate(N, force, G, c, planar=cfg.planar)
+    lin = linear_rate(N, force, G, c, planar=cfg.planar, actuation=cfg.actuation)
     u_s = lin.pop("u")
     if in_plane_only and not cfg.planar:
         # a start in the xz plane stays there (y -> -y symmetry): the in-plane block decides
@@ -600,11 +607,12 @@ def run(dF: float, G: float, cfg: RunConfig | None = None, start_amplitude=None,
             raise Unanswerable(f"at dF = {dF:g}, G = {G:g} the growth rate Re lambda = {rate:.3g} "
                                f"needs t_end >= {need:.3g} to reach the state and show it settled "
                                f"(t_end = {cfg.t_end:g}): raise --t-end")
-    lam, vx, vy = linear_modes(N, own.Fc, own.omega, c)
+    lam, vx, vy = linear_modes(N, own.Fc, own.omega, c, cfg.actuation)
     modes = (vx, vy)
     if start_state is None:
         A0 = starting_amplitude(cfg, a_scale, start_amplitude)
-        u0 = project_consistent(u_s + perturbation(A0, modes), force, G, c)
+        u0 = project_consistent(u_s + perturbation(A0, modes), force, G, c,
+                                actuation=cfg.actuation)
         ut0 = perturbation(1j * own.omega * A0, modes)
     else:
         A0 = None
@@ -689,19 +697,19 @@ def _linear_answer(base, dF, G, cfg, u_s, lin, t_start, cpu_start) -> dict:
     return out
 
 
-def _problem(force, G, c, N, idx):
+def _problem(force, G, c, N, idx, actuation=model.TIP):
     """(residual, jacobians) callables of the DAE, restricted to the xz plane when idx is given."""
     if idx is None:
-        return (lambda u, ut: model.residual(u, ut, force, G, c),
-                lambda u, ut: model.jacobians(u, ut, force, G, c))
+        return (lambda u, ut: model.residual(u, ut, force, G, c, actuation),
+                lambda u, ut: model.jacobians(u, ut, force, G, c, actuation))
     n_f = model.state_size(N)
     sub = np.ix_(idx, idx)
 
     def res(u, ut):
-        return model.residual(_full(u, idx, n_f), _full(ut, idx, n_f), force, G, c)[idx]
+        return model.residual(_full(u, idx, n_f), _full(ut, idx, n_f), force, G, c, actuation)[idx]
 
     def jac(u, ut):
-        J, E = model.jacobians(_full(u, idx, n_f), _full(ut, idx, n_f), force, G, c)
+        J, E = model.jacobians(_full(u, idx, n_f), _full(ut, idx, n_f), force, G, c, actuation)
         return J[sub], E[sub]
     return res, jac
 
