@@ -129,9 +129,6 @@ def _run(parser):
         base, starts = run_request(args)
         base["c"] = problem.c
         base["actuation"] = problem.actuation
-        if problem.actuation != runs.model.TIP:
-            # the compiled residual (residual.c) has the tip follower force only
-            base["stepper"] = "reference"
         if any(start == "prediction" for start, _ in starts):
             raise UsageError("the start 'prediction' is the amplitude equation's state, which "
                              "the validation stage supplies: python -m validation run --starts "
@@ -164,8 +161,7 @@ def _run(parser):
         data["scenario"] = problem.name
         data["load"] = problem.load
         if problem.actuation != runs.model.TIP:
-            text = (f"{problem.name}: {problem.load}; the numpy reference stepper "
-                    "(the compiled one has the tip force only)\n" + text)
+            text = f"{problem.name}: {problem.load}\n" + text
         if refined is not None:
             data["refined"] = refined
             text += "\n" + refined_text(refined)

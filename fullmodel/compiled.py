@@ -18,8 +18,11 @@ changes.  It shares nothing with ``codegen`` (the full model is the independent 
 Public API (the fast batched residual for other full-model solvers)
 -------------------------------------------------------------------
 ``available()``                        -> (True, "") or (False, one-line reason)
-``Problem(N, force, G, c, idx=None)``  the DAE at one (force, G, c), optionally restricted to the
-                                       state indices ``idx`` (the planar problem: the others 0)
+``Problem(N, force, G, c, idx=None, actuation=model.TIP)``
+                                       the DAE at one (force, G, c), optionally restricted to the
+                                       state indices ``idx`` (the planar problem: the others 0);
+                                       ``actuation`` as ``model``'s (force the tip force or the
+                                       distributed load's density)
 ``Problem.residual(u, ut)``            R(u, u_t), as ``model.residual`` (restricted to idx)
 ``Problem.residuals(U, Ut)``           R at each row of U, Ut (shape (k, m)): a batch, one C call
 ``Problem.jacobians(u, ut)``           (dR/du, dR/du_t) dense, as ``model.jacobians``
@@ -119,20 +122,21 @@ def library() -> ctypes.CDLL:
     except OSError as exc:
         raise Unavailable(f"the compiled library cannot be loaded ({exc})") from None
     vp, I, D = ctypes.c_void_p, ctypes.c_int, ctypes.c_double
-    lib.fm_residual.argtypes = [I, I, vp, vp, vp, vp, D, D, D, vp, vp]
+    # (force, load, G, c): the tip force and the distributed load's density, one of them 0
+    lib.fm_residual.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp]
     lib.fm_residual.restype = None
-    lib.fm_residuals.argtypes = [I, I, I, vp, vp, vp, vp, D, D, D, vp, vp]
+    lib.fm_residuals.argtypes = [I, I, I, vp, vp, vp, vp, D, D, D, D, vp, vp]
     lib.fm_residuals.restype = None
-    lib.fm_jacobians.argtypes = [I, vp, vp, vp, D, D, D, vp, vp]
+    lib.fm_jacobians.argtypes = [I, vp, vp, vp, D, D, D, D, vp, vp]
     lib.fm_jacobians.restype = None
-    lib.fm_pointwise.argtypes = [I, vp, vp, D, D, D, vp, vp]
+    lib.fm_pointwise.argtypes = [I, vp, vp, D, D, D, D, vp, vp]
     lib.fm_pointwise.restype = None
     lib.fm_factors.argtypes = [vp, vp, vp, vp, vp, vp, D, D, D, vp, vp, vp, vp, vp, vp, vp]
     lib.fm_factors.restype = I
     lib.fm_schur_solve.argtypes = [vp, I, vp, vp, vp]
     lib.fm_schur_solve.restype = None
-    lib.fm_radau_newton.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, vp, vp, vp, vp, D, I, D,
-                                    vp, vp, vp]
+    lib.fm_radau_newton.argtypes = [I, I, vp, vp, vp, vp, D, D, D, D, D, vp, vp, vp, vp, D, I,
+                                    D, vp, vp, vp]
     lib.fm_radau_newton.restype = I
     _LIB["lib"] = lib
     return lib
@@ -166,11 +170,14 @@ class Problem:
     buffers: use one per thread.
     """
 
-    def __init__(self, N, force, G, c, idx=None):
+    def __init__(self, N, force, G, c, idx=None, actuation=model.TIP):
         model.check_parameters(force, G, c)
         self.N, self.n = int(N), int(N) + 1
         self.size = model.state_size(N)
         self.force, self.G, self.c = float(force), float(G), float(c)
+        self.actuation = model.check_actuation(actuation)
+        # the C functions' (force, load): the tip force or the distributed load's density
+        self._loads = ((self.force, 0.0) if actuation == model.TIP else (0.0, self.force))
         self.idx = np.ascontiguousarray(np.arange(self.size) if idx is None else idx, np.int64)
         self.m = len(self.idx)
         self._sub = None if idx is None else np.ix_(self.idx, self.idx)
@@ -210,7 +217,7 @@ class Problem:
         U2, Ut2 = U.reshape(-1, self.m), Ut.reshape(-1, self.m)
         out = np.empty_like(U2)
         self.lib.fm_residuals(U2.shape[0], self.n, self.m, self.idx.ctypes.data,
-                              self.D.ctypes.data, U2.ctypes.data, Ut2.ctypes.data, self.force,
+                              self.D.ctypes.data, U2.ctypes.data, Ut2.ctypes.data, *self._loads,
                               self.G, self.c, out.ctypes.data, self._work.ctypes.data)
         return out.reshape(U.shape)
 
@@ -222,7 +229,7 @@ class Problem:
         J = np.empty((self.size, self.size))
         E = np.empty((self.size, self.size))
         self.lib.fm_jacobians(self.n, self.D.ctypes.data, f.ctypes.data, ft.ctypes.data,
-                              self.force, self.G, self.c, J.ctypes.data, E.ctypes.data)
+                              *self._loads, self.G, self.c, J.ctypes.data, E.ctypes.data)
         if self._sub is not None:
             J, E = J[self._sub], E[self._sub]
         return J, E
@@ -235,8 +242,8 @@ class Problem:
         f, ft = np.zeros(self.size), np.zeros(self.size)
         f[self.idx], ft[self.idx] = u, ut
         P, Ep = out if out is not None else (np.empty((12, 12, self.n)), np.empty((3, 3, self.n)))
-        self.lib.fm_pointwise(self.n, f.ctypes.data, ft.ctypes.data, self.force, self.G, self.c,
-                              P.ctypes.data, Ep.ctypes.data)
+        self.lib.fm_pointwise(self.n, f.ctypes.data, ft.ctypes.data, *self._loads, self.G,
+                              self.c, P.ctypes.data, Ep.ctypes.data)
         return P, Ep
 
     def factor(self, P, Ep, sigma):
@@ -331,7 +338,7 @@ class NewtonCall:
         self._out = np.empty(3)
         self._f = problem.lib.fm_radau_newton
         self._head = (problem.n, problem.m, a[0], a[1], u.ctypes.data, Z.ctypes.data, h,
-                      problem.force, problem.G, problem.c, self._coef, F0.ref, F1.ref,
+                      *problem._loads, problem.G, problem.c, self._coef, F0.ref, F1.ref,
                       wt.ctypes.data, float(tol), int(max_iter))
         self._tail = (self._out.ctypes.data, a[2], a[3])
         self._keep = (u, Z, wt, F0, F1)
@@ -375,9 +382,10 @@ STEPPERS = ("compiled", "reference")
 _NOTICE = []
 
 
-def make_stepper(kind, N, force, G, c, idx, residual, jacobians, h, **options):
+def make_stepper(kind, N, force, G, c, idx, residual, jacobians, h, actuation=model.TIP,
+                 **options):
     """The Radau IIA stepper of a run: "compiled" a ``timestep.CompiledRadau5`` on
-    :class:`Problem` (N, force, G, c, idx); "reference" a ``timestep.Radau5`` on the given numpy
+    :class:`Problem` (N, force, G, c, idx, actuation); "reference" a ``timestep.Radau5`` on the given numpy
     ``residual``/``jacobians``.  Where the compiled library cannot be built, "compiled" falls back
     to the reference with a one-line notice on stderr (once per process): the same scheme and
     policy, so the same results to the Newton tolerance, only slower."""
@@ -387,7 +395,7 @@ def make_stepper(kind, N, force, G, c, idx, residual, jacobians, h, **options):
     if kind == "compiled":
         ok, why = available()
         if ok:
-            return compiled_stepper(Problem(N, force, G, c, idx), h, **options)
+            return compiled_stepper(Problem(N, force, G, c, idx, actuation), h, **options)
         if not _NOTICE:
             import sys
             print(f"fullmodel: notice: compiled residual unavailable ({why}); "

@@ -11,6 +11,10 @@
  *   Fint rows Fint_s - (I - c t t).(r_t - G z e_x)      (row s_N: Fint(1) + force t(1))
  *   M rows    M_s - Fint x t                            (row s_N: M(1))
  *
+ * ``force`` is the tip follower force, ``load`` the density of a distributed follower load
+ * (model.DISTRIBUTED: the Fint rows gain - load t; compiled.Problem passes one of them as 0, and
+ * the load's terms are skipped when it is 0, so the tip force's arithmetic is what it was).
+ *
  * A restricted problem (the planar one) is the full one on the state indices idx[0..m-1], the
  * others held at zero; its unknowns and rows are those indices.
  */
@@ -27,9 +31,9 @@
 #define CROSS1(a, b, j, n) ((a)[(j) + 2 * (n)] * (b)[(j)] - (a)[(j)] * (b)[(j) + 2 * (n)])
 #define CROSS2(a, b, j, n) ((a)[(j)] * (b)[(j) + (n)] - (a)[(j) + (n)] * (b)[(j)])
 
-/* R(f, ft; force, G, c) of the full state (length 12 n) into out (length 12 n). */
+/* R(f, ft; force, load, G, c) of the full state (length 12 n) into out (length 12 n). */
 static void residual_full(int n, const double *D, const double *f, const double *ft,
-                          double force, double G, double c, double *out)
+                          double force, double load, double G, double c, double *out)
 {
     const double *r = f, *t = f + 3 * n, *Fi = f + 6 * n, *M = f + 9 * n;
     int N = n - 1;
@@ -59,6 +63,11 @@ static void residual_full(int n, const double *D, const double *f, const double 
         out[j + 6 * n] -= w0 - c * t0 * tw;
         out[j + 7 * n] -= w1 - c * t1 * tw;
         out[j + 8 * n] -= w2 - c * t2 * tw;
+        if (load != 0.0) {
+            out[j + 6 * n] -= load * t0;
+            out[j + 7 * n] -= load * t1;
+            out[j + 8 * n] -= load * t2;
+        }
         out[j + 9 * n] -= CROSS0(Fi, t, j, n);
         out[j + 10 * n] -= CROSS1(Fi, t, j, n);
         out[j + 11 * n] -= CROSS2(Fi, t, j, n);
@@ -73,7 +82,8 @@ static void residual_full(int n, const double *D, const double *f, const double 
 
 /* R at (u, ut) of the restricted problem: work holds 36 n doubles. */
 void fm_residual(int n, int m, const int64_t *idx, const double *D, const double *u,
-                 const double *ut, double force, double G, double c, double *out, double *work)
+                 const double *ut, double force, double load, double G, double c, double *out,
+                 double *work)
 {
     double *f = work, *ft = work + NF * n, *R = work + 2 * NF * n;
     memset(f, 0, 2 * NF * n * sizeof(double));
@@ -81,23 +91,24 @@ void fm_residual(int n, int m, const int64_t *idx, const double *D, const double
         f[idx[p]] = u[p];
         ft[idx[p]] = ut[p];
     }
-    residual_full(n, D, f, ft, force, G, c, R);
+    residual_full(n, D, f, ft, force, load, G, c, R);
     for (int p = 0; p < m; p++)
         out[p] = R[idx[p]];
 }
 
 /* R at k states: rows U[i], Ut[i] (each m long) into out[i] (fm_residual for each). */
 void fm_residuals(int k, int n, int m, const int64_t *idx, const double *D, const double *U,
-                  const double *Ut, double force, double G, double c, double *out, double *work)
+                  const double *Ut, double force, double load, double G, double c, double *out,
+                  double *work)
 {
     for (int i = 0; i < k; i++)
-        fm_residual(n, m, idx, D, U + (size_t)i * m, Ut + (size_t)i * m, force, G, c,
+        fm_residual(n, m, idx, D, U + (size_t)i * m, Ut + (size_t)i * m, force, load, G, c,
                     out + (size_t)i * m, work);
 }
 
 /* Dense dR/du (J) and dR/du_t (E) of the full state, row-major (12 n) x (12 n). */
 void fm_jacobians(int n, const double *D, const double *f, const double *ft, double force,
-                  double G, double c, double *J, double *E)
+                  double load, double G, double c, double *J, double *E)
 {
     int S = NF * n, N = n - 1;
     const double *t = f + 3 * n, *Fi = f + 6 * n, *M = f + 9 * n;
@@ -138,6 +149,8 @@ void fm_jacobians(int n, const double *D, const double *f, const double *ft, dou
                     EA(6 + a, i, b, i) = -((a == b ? 1.0 : 0.0) - c * tv[a] * tv[b]);
             }
             JA(6 + a, i, 2, i) += G * ((a == 0 ? 1.0 : 0.0) - c * tv[a] * tv[0]);
+            if (load != 0.0)
+                JA(6 + a, i, 3 + a, i) -= load;
         }
     }
     for (int k = 0; k < 6; k++) {
@@ -160,7 +173,7 @@ void fm_jacobians(int n, const double *D, const double *f, const double *ft, dou
  * row-major); ti_re, ti_im: the first two rows of T^{-1} (2 x 3 each).  work: 36 n doubles.
  * Returns 1 if every residual is finite, 0 otherwise. */
 int fm_radau_rhs(int n, int m, const int64_t *idx, const double *D, const double *u,
-                 const double *Z, double h, double force, double G, double c,
+                 const double *Z, double h, double force, double load, double G, double c,
                  const double *ainv, const double *ti_re, const double *ti_im,
                  double *b0, double *b1, double *Rst, double *work)
 {
@@ -173,7 +186,7 @@ int fm_radau_rhs(int n, int m, const int64_t *idx, const double *D, const double
             ft[idx[p]] = (ainv[3 * s] * Z[p] + ainv[3 * s + 1] * Z[m + p]
                           + ainv[3 * s + 2] * Z[2 * m + p]) / h;
         }
-        residual_full(n, D, f, ft, force, G, c, R);
+        residual_full(n, D, f, ft, force, load, G, c, R);
         for (int p = 0; p < m; p++)
             Rst[s * m + p] = R[idx[p]];
     }
@@ -231,7 +244,8 @@ void fm_radau_update(int m, double *Z, const double *w0, const double *w1, const
  * fm_pointwise: the pointwise coefficients P (12 x 12 x n, the Jacobian dR/du without the D
  * terms; boundary rows zero except d(Fint(1) + force t(1))/dt(1) = force) and Ep (3 x 3 x n,
  * dR/du_t: Fint rows x r columns, zero at the tip node). */
-void fm_pointwise(int n, const double *f, const double *ft, double force, double G, double c,
+void fm_pointwise(int n, const double *f, const double *ft, double force, double load,
+                  double G, double c,
                   double *P, double *Ep)
 {
     int N = n - 1;
@@ -270,9 +284,11 @@ void fm_pointwise(int n, const double *f, const double *ft, double force, double
                     Ep[(a * 3 + b) * n + i] = -((a == b ? 1.0 : 0.0) - c * tv[a] * tv[b]);
                 }
             }
-            if (!tip)
+            if (!tip) {
                 PA(6 + a, 2, i) = G * ((a == 0 ? 1.0 : 0.0) - c * tv[a] * tv[0]);
-            else
+                if (load != 0.0)
+                    PA(6 + a, 3 + a, i) -= load;
+            } else
                 PA(6 + a, 3 + a, i) = force;
         }
     }
@@ -560,7 +576,7 @@ void fm_schur_solve(const fm_factor *F, int kind, const void *b, void *x, void *
  * the update (fm_radau_update).  out[0] = max |dZ| / wt, out[1] = max |dZ|; returns 0 if a
  * residual is not finite (Z untouched), 1 otherwise.  work: 36 n + 10 m doubles. */
 int fm_radau_iteration(int n, int m, const int64_t *idx, const double *D, const double *u,
-                       double *Z, double h, double force, double G, double c,
+                       double *Z, double h, double force, double load, double G, double c,
                        const double *ainv, const double *ti_re, const double *ti_im,
                        const double *t0, const double *t1_re, const double *t1_im,
                        const fm_factor *F0, const fm_factor *F1, const double *wt,
@@ -568,7 +584,8 @@ int fm_radau_iteration(int n, int m, const int64_t *idx, const double *D, const 
 {
     double *b0 = work + 36 * n, *w0 = b0 + m;
     double *b1 = w0 + m, *w1 = b1 + 2 * m;           /* complex, interleaved */
-    if (!fm_radau_rhs(n, m, idx, D, u, Z, h, force, G, c, ainv, ti_re, ti_im, b0, b1, Rst, work))
+    if (!fm_radau_rhs(n, m, idx, D, u, Z, h, force, load, G, c, ainv, ti_re, ti_im, b0, b1, Rst,
+                      work))
         return 0;
     double *sw = w1 + 2 * m;                         /* the solvers' work: 2 m complex */
     schur_solve_real(F0, b0, w0, sw);
@@ -586,7 +603,7 @@ int fm_radau_iteration(int n, int m, const int64_t *idx, const double *D, const 
  * increment is at the round-off floor), a residual or an increment is not finite, or max_iter
  * iterations are used.  out = (residual sweeps, iterations, rate).  Returns 1 if converged. */
 int fm_radau_newton(int n, int m, const int64_t *idx, const double *D, const double *u,
-                    double *Z, double h, double force, double G, double c,
+                    double *Z, double h, double force, double load, double G, double c,
                     const double *const *coef, const fm_factor *F0, const fm_factor *F1,
                     const double *wt, double tol, int max_iter, double floor, double *out,
                     double *Rst, double *work)
@@ -595,7 +612,7 @@ int fm_radau_newton(int n, int m, const int64_t *idx, const double *D, const dou
     int sweeps = 0, iters = 0, ok = 0;
     for (int it = 0; it < max_iter; it++) {
         sweeps++;
-        if (!fm_radau_iteration(n, m, idx, D, u, Z, h, force, G, c, coef[0], coef[1], coef[2],
+        if (!fm_radau_iteration(n, m, idx, D, u, Z, h, force, load, G, c, coef[0], coef[1], coef[2],
                                 coef[3], coef[4], coef[5], F0, F1, wt, nm, Rst, work)) {
             rate = INFINITY;
             break;

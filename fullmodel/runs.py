@@ -298,8 +298,7 @@ class RunConfig:
     sense: int = 1                   # +1 the start as given, -1 its mirror image (y -> -y)
     kick: float = 0.005              # relative size of the symmetry-breaking kick ("prediction")
     c: float = DRAG_C
-    actuation: str = model.TIP       # the follower load's kind (model.ACTUATIONS); the
-                                     # distributed one has the "reference" stepper only
+    actuation: str = model.TIP       # the follower load's kind (model.ACTUATIONS)
     check: bool = False              # discretisation check: continue the settled run at N - 2
                                      # and at 2/3 of the steps per period (see run)
     linear_answer: bool = True       # a linearly stable steady state is answered from its
@@ -369,13 +368,10 @@ def run_stepper(N: int, force: float, G: float, cfg: RunConfig, h: float):
     Jacobian policy) for the problem at (force, G), and the xz block's indices when cfg.planar
     (None: the whole space), typed once for :func:`_settle` and :func:`sample_states`."""
     from .compiled import make_stepper
-    if cfg.actuation != model.TIP and cfg.stepper != "reference":
-        raise ValueError(f"the {cfg.stepper} stepper has the tip follower force only; the "
-                         f"{cfg.actuation} needs stepper='reference'")
     idx = planar_restriction(N) if cfg.planar else None
     res, jac = _problem(force, G, cfg.c, N, idx, cfg.actuation)
     stepper = make_stepper(cfg.stepper, N, force, G, cfg.c, idx, res, jac, h,
-                           newton_tol=cfg.newton_tol, weights=_weights(N, idx),
+                           actuation=cfg.actuation, newton_tol=cfg.newton_tol, weights=_weights(N, idx),
                            jacobian=cfg.jacobian, refresh_every=cfg.refresh_every)
     return stepper, idx
 

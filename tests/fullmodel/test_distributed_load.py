@@ -189,11 +189,41 @@ def test_planar_run_settles_to_beating_of_its_own_amplitude():
     -(alpha_r + beta_r) (the full model's own coefficients, eq. (amplitude steady)) up to the
     O(dF) correction, here ~1 % of |A|."""
     from fullmodel import runs
-    cfg = runs.RunConfig(N=14, steps_per_period=12, planar=True, actuation=D, stepper="reference")
+    cfg = runs.RunConfig(N=14, steps_per_period=12, planar=True, actuation=D)
     r = runs.run(1.0, 0.0, cfg)
     assert r["verdict"]["state"] == "longitudinal beating" and r["verdict"]["settled"]
     own = raw_coefficients(0.5, 24, D)
     A2 = own["gamma"].real / -(own["alpha"] + own["beta"]).real
     assert abs(r["verdict"]["modA"] / np.sqrt(A2) - 1) < 0.03
-    with pytest.raises(ValueError, match="stepper='reference'"):
-        runs.run(1.0, 0.0, runs.RunConfig(N=14, planar=True, actuation=D))
+    # the compiled stepper and the numpy reference take the same steps to the Newton tolerance
+    ref = runs.run(1.0, 0.0, runs.RunConfig(N=14, steps_per_period=12, planar=True, actuation=D,
+                                            stepper="reference"))
+    assert ref["verdict"]["state"] == r["verdict"]["state"]
+    assert abs(ref["verdict"]["modA"] - r["verdict"]["modA"]) < 1e-6 * r["verdict"]["modA"]
+
+
+@pytest.mark.parametrize("planar", [False, True])
+def test_compiled_residual_and_jacobians_match_model(planar):
+    """residual.c under the load against model's numpy functions, to rounding (as the tip
+    force's in test_fullmodel_compiled.py): R, J, E and the pointwise coefficients."""
+    from fullmodel import compiled, runs
+    N, F, G, c = 12, 70.0, 1.3, 0.5
+    idx = runs.planar_restriction(N) if planar else np.arange(model.state_size(N))
+    p = compiled.Problem(N, F, G, c, idx if planar else None, actuation=D)
+    u, ut = _random_point(N, F)
+    u, ut = 0.1 * u + 0.9 * model.straight_state(N, F, D), 0.1 * ut
+    f, ft = np.zeros_like(u), np.zeros_like(ut)
+    f[idx], ft[idx] = u[idx], ut[idx]
+    R0 = model.residual(f, ft, F, G, c, D)[idx]
+    J0, E0 = model.jacobians(f, ft, F, G, c, D)
+    sub = np.ix_(idx, idx)
+    assert np.abs(p.residual(f[idx], ft[idx]) - R0).max() < 1e-10 * (1 + np.abs(R0).max())
+    J1, E1 = p.jacobians(f[idx], ft[idx])
+    assert np.abs(J1 - J0[sub]).max() <= 8 * np.finfo(float).eps * np.abs(J0).max()
+    assert np.abs(E1 - E0[sub]).max() <= 8 * np.finfo(float).eps
+    P, Ep = p.pointwise(f[idx], ft[idx])
+    n = N + 1
+    # the tip rows of Fint: d/dFint(1) only (no tip force)
+    assert np.all(P[6:9, :, N] == 0)
+    assert np.allclose(P[6:9, 3:6, 0], J0.reshape(12, n, 12, n)[6:9, 0, 3:6, 0], rtol=0,
+                       atol=1e-13 * F)
