@@ -215,8 +215,8 @@ def _prove_bounds(digits):
 def _code_hash():
     from crosscheck import appendix_integrands as reference
 
-    from . import (coefficients, deflection, expoly, linear, tree_build, tree_closed, tree_quad,
-                   trees)
+    from . import (coefficients, deflection, expoly, linear, series, series_values, taylor,
+                   tree_build, tree_closed, tree_quad, trees)
     # the proof (balls.py and every module of proof/) by path: its code is part of what a
     # --prove result depends on, and importing it needs python-flint, which a plain run does not;
     # the problem's data is every module of problem/ (the linear problems and the registry)
@@ -224,7 +224,8 @@ def _code_hash():
     proof = [here / "balls.py"] + sorted((here / "proof").glob("*.py"))
     problem = sorted((here.parent / "problem").glob("*.py"))
     return artifacts.source_hash(expoly, trees, tree_closed, tree_quad, tree_build, coefficients,
-                                 linear, deflection, reference, *problem, *proof, Path(__file__))
+                                 linear, deflection, reference, series, series_values, taylor,
+                                 *problem, *proof, Path(__file__))
 
 
 def _versions():
@@ -249,11 +250,25 @@ def _document(req, result, code):
     method = ("closed form: exact exponential-polynomial quadrature (numerics/expoly.py)"
               if req["route"] == "closed" else "mpmath.quad (Gauss-Legendre, chained cumulative "
               "integrals for variable limits)")
+    from .series_values import is_series_problem
+    if is_series_problem(problem):
+        method = ("power series at s = 0 of the variable-coefficient linear problems, degree from "
+                  "a majorant tail bound (numerics/series.py); threshold by Newton on the boundary "
+                  "determinant; " + ("the trees over truncated Taylor polynomials, exact products "
+                                     "and integrals (numerics/taylor.py)" if req["route"] == "closed"
+                                     else "the trees by " + method))
+    values = result.values
+    if problem.actuation != problems.TIP_FORCE:
+        # the load parameter is not the paper's tip force: say what its threshold is, in which units
+        act = problem.actuation
+        values = dict(values)
+        values[act.threshold] = dict(values[act.threshold], meaning=f"critical {act.meaning}",
+                                     units=act.units)
     return {
         "schema": 1,
         "inputs": inputs,
         "digits_meaning": dict(DIGITS_MEANING),
-        "values": result.values,
+        "values": values,
         "modes": result.modes,
         "provenance": {
             "working_precisions": result.working_precisions,
@@ -298,7 +313,8 @@ def _print_table(doc, cached_path=None, stream=None, seconds=None):
             if "im" in v:
                 im = v["im"]
                 line += f"  {'-' if im.startswith('-') else '+'}{im.lstrip('-')}i"
-        stream.write(f"{line}   {evidence_text(v, wp)}\n")
+        meaning = f"  ({v['meaning']}, units {v['units']})" if "meaning" in v else ""
+        stream.write(f"{line}   {evidence_text(v, wp)}{meaning}\n")
     if cached_path:
         stream.write(f"(cached: {cached_path}; nothing recomputed)\n")
     elif seconds is not None:
@@ -459,6 +475,10 @@ def _proof(result, req):
         from . import balls
     except ImportError as exc:
         raise UsageError(f"--prove needs python-flint (pip install -e '.[balls]'): {exc}") from None
+    from .series_values import is_series_problem
+    if is_series_problem(req["doc"]):
+        from .proof import series as ball_series
+        return ball_series.proof_record(result, req["doc"], req["drag"])
     return balls.proof_record(result, req["doc"], req["drag"])
 
 

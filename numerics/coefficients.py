@@ -172,8 +172,13 @@ def closed_form_values(doc, names, dps, drag=Fraction(1, 2), work=None, progress
     """{Fc, omega, *names}: values at ``dps`` working digits by exact exponential quadrature.
 
     ``work`` (a dict, optional) receives what was built: fields, node counts, modes;
-    ``progress`` (optional callable) is told each step before it starts.
+    ``progress`` (optional callable) is told each step before it starts.  A problem whose
+    linear problems have a coefficient in s (the distributed load) has no exponential forms:
+    its fields are power series (:mod:`numerics.series_values`).
     """
+    from . import series_values
+    if series_values.is_series_problem(doc):
+        return series_values.values(doc, names, dps, drag, "closed", work, progress)
     tell = progress or (lambda text: None)
     with mp.workdps(dps):
         need = _base(needed_fields(doc, names))
@@ -220,8 +225,12 @@ def quad_values(doc, names, dps, drag=Fraction(1, 2), method="gauss-legendre", w
                 progress=None):
     """Same as :func:`closed_form_values` by mpmath.quad (the independent cross-check route).
 
-    ell_c is taken from the printed trigonometric form (crosscheck.appendix_integrands.ell_closed_form).
+    ell_c is taken from the printed trigonometric form (crosscheck.appendix_integrands.ell_closed_form);
+    a problem with power-series fields has them as point functions.
     """
+    from . import series_values
+    if series_values.is_series_problem(doc):
+        return series_values.values(doc, names, dps, drag, "quad", work, progress, method=method)
     from crosscheck.appendix_integrands import ell_closed_form
     tell = progress or (lambda text: None)
     with mp.workdps(dps):

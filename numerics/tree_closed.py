@@ -52,6 +52,9 @@ class Evaluator:
                 raise TreeError("Evaluator needs fields or a basis")
             basis = next(iter(self.fields.values())).basis
         self.basis = basis
+        # the function type of the fields: ExpPoly, or another with the same operations whose
+        # basis names it (numerics.taylor for entire fields)
+        self.functions = getattr(basis, "functions", ExpPoly)
 
     def field(self, name, k):
         f = self._derivs.get((name, k))
@@ -92,7 +95,7 @@ class Evaluator:
         return (None, self.symbols[name])
 
     def _var(self, n, name):
-        return (name, ExpPoly.monomial(self.basis, 1, 1))
+        return (name, self.functions.monomial(self.basis, 1, 1))
 
     def _f(self, n, name, k, arg):
         f = self.field(name, k)
@@ -156,7 +159,7 @@ class Evaluator:
     def _int(self, n, body, name, lo, hi):
         bv, f = self._eval(body)
         if bv is None:
-            f = ExpPoly.constant(self.basis, f)
+            f = self.functions.constant(self.basis, f)
         (lv, lx), (hv, hx) = self._eval(lo), self._eval(hi)
         if lv is None and hv is None and lx == 0 and hx == 1:
             return (None, f.integral01())
