@@ -40,9 +40,10 @@ def fourier_diff_matrix(n):
     return D
 
 
-def beating_orbit(N, n_t, a, c, Fc, omega, modes=None, guess=None):
-    """(U (n_t, 12(N+1)), Omega, force) of planar beating with first tip harmonic a (module docstring)."""
-    u0, J0, B0, lam, qx, qy, px = modes or critical_modes(N, Fc, c)
+def beating_orbit(N, n_t, a, c, Fc, omega, modes=None, guess=None, actuation=model.TIP):
+    """(U (n_t, 12(N+1)), Omega, force) of planar beating with first tip harmonic a (module
+    docstring); ``actuation`` as ``model``'s."""
+    u0, J0, B0, lam, qx, qy, px = modes or critical_modes(N, Fc, c, actuation)
     ix = model.block_indices(N, "in")
     m = len(ix)
     tau = 2 * np.pi * np.arange(n_t) / n_t
@@ -64,7 +65,7 @@ def beating_orbit(N, n_t, a, c, Fc, omega, modes=None, guess=None):
         Om, F = X[-2], X[-1]
         Uf = full(Ub)
         Ut = Om * (Dt @ Uf)
-        R = np.array([model.residual(Uf[j], Ut[j], F, 0.0, c)[ix] for j in range(n_t)])
+        R = np.array([model.residual(Uf[j], Ut[j], F, 0.0, c, actuation)[ix] for j in range(n_t)])
         X1 = e1 @ Ub[:, k_tip]
         return np.concatenate([R.reshape(-1), [X1.imag, X1.real - a]])
 
@@ -75,7 +76,7 @@ def beating_orbit(N, n_t, a, c, Fc, omega, modes=None, guess=None):
         Ut = Om * (Dt @ Uf)
         K = np.zeros((n_t * m + 2, n_t * m + 2))
         for j in range(n_t):
-            Ju, Jt = model.jacobians(Uf[j], Ut[j], F, 0.0, c)
+            Ju, Jt = model.jacobians(Uf[j], Ut[j], F, 0.0, c, actuation)
             Ju, Jt = Ju[np.ix_(ix, ix)], Jt[np.ix_(ix, ix)]
             rows = slice(j * m, (j + 1) * m)
             for k in range(n_t):
@@ -84,7 +85,7 @@ def beating_orbit(N, n_t, a, c, Fc, omega, modes=None, guess=None):
                     blk = blk + Ju
                 K[rows, k * m:(k + 1) * m] = blk
             K[rows, -2] = Jt @ (Dt[j] @ Ub)
-            K[rows, -1] = model.residual_dforce(Uf[j])[ix]
+            K[rows, -1] = model.residual_dforce(Uf[j], actuation)[ix]
         K[-2, k_tip: n_t * m: m] = e1.imag
         K[-1, k_tip: n_t * m: m] = e1.real
         return K
@@ -93,17 +94,17 @@ def beating_orbit(N, n_t, a, c, Fc, omega, modes=None, guess=None):
     return full(X[: n_t * m].reshape(n_t, m)), X[-2], X[-1]
 
 
-def alpha_beta_from_beating(N, n_t, c, Fc, omega, gamma, a0=0.04, levels=4):
+def alpha_beta_from_beating(N, n_t, c, Fc, omega, gamma, a0=0.04, levels=4, actuation=model.TIP):
     """alpha + beta from beating at a^2 = a0^2 / 2^k, k < levels, Richardson in a^2.
 
     Returns (alpha + beta, rows (a, force - Fc, nu, raw estimate), Richardson columns).
     """
-    modes = critical_modes(N, Fc, c)
+    modes = critical_modes(N, Fc, c, actuation)
     a2 = a0**2 / 2.0 ** np.arange(levels)
     rows, ests = [], []
     for h in a2:
         a = np.sqrt(h)
-        U, Om, F = beating_orbit(N, n_t, a, c, Fc, omega, modes)
+        U, Om, F = beating_orbit(N, n_t, a, c, Fc, omega, modes, actuation=actuation)
         est = (1j * (Om - omega) - gamma * (F - Fc)) / h
         rows.append((a, F - Fc, Om - omega, est))
         ests.append(est)

@@ -96,16 +96,17 @@ def _common(parser, N_default=None):
                              "estimate compares with N_check = 3N/4")
 
 
-def _independent_checks(c, N):
+def _independent_checks(c, N, actuation=TIP):
     """alpha, beta without the normal form: exact whirling (beta) and beating (alpha + beta)."""
     from .beating import alpha_beta_from_beating
     from .normalform import alpha_beta
     from .stability import threshold_G0
     from .whirling import beta_from_whirling
-    Fc, omega, gamma = threshold_G0(N, c)
-    alpha, beta = alpha_beta(N, Fc, c)
-    b_w, _, cols_w = beta_from_whirling(N, c, Fc, omega, gamma)
-    ab, _, cols_b = alpha_beta_from_beating(min(N, 24), 8, c, Fc, omega, gamma)
+    Fc, omega, gamma = threshold_G0(N, c, actuation=actuation)
+    alpha, beta = alpha_beta(N, Fc, c, actuation)
+    b_w, _, cols_w = beta_from_whirling(N, c, Fc, omega, gamma, actuation=actuation)
+    ab, _, cols_b = alpha_beta_from_beating(min(N, 24), 8, c, Fc, omega, gamma,
+                                            actuation=actuation)
     a_ind = ab - b_w
     # Richardson uncertainty: last stage minus the best of the previous stage
     err_w = abs(cols_w[-1][0] - cols_w[-2][-1])
@@ -166,10 +167,7 @@ def _coefficients(parser):
                 "Richardson offsets are halved)")
             lines.append(f"{'kappa':8s}= {_fmt_complex(kappa, err)}   [error {err:.1g}]")
         if args.checks:
-            if s.actuation != TIP:
-                raise UsageError(f"coefficients --checks --scenario {s.name}: the whirling and "
-                                 "beating checks are written for the tip follower force only")
-            chk = _independent_checks(args.drag, N)
+            chk = _independent_checks(args.drag, N, s.actuation)
             data["independent_checks"] = chk
             rel = chk["relative_difference_from_normal_form"]
             lines.append(f"checks without the normal form (whirling, beating): alpha differs by "

@@ -34,9 +34,10 @@ def rotation_matrix(N):
     return E.reshape(model.state_size(N), model.state_size(N))
 
 
-def whirling_state(N, rho, c, Fc, omega, modes=None, guess=None):
-    """(u, Omega, force) of the circular whirling with tip radius rho (module docstring)."""
-    u0, J0, B0, lam, qx, qy, px = modes or critical_modes(N, Fc, c)
+def whirling_state(N, rho, c, Fc, omega, modes=None, guess=None, actuation=model.TIP):
+    """(u, Omega, force) of the circular whirling with tip radius rho (module docstring);
+    ``actuation`` as ``model``'s (force the distributed load's density under it)."""
+    u0, J0, B0, lam, qx, qy, px = modes or critical_modes(N, Fc, c, actuation)
     E = rotation_matrix(N)
     n = N + 1
     itx, ity = 0 * n + N, 1 * n + N     # tip x and y in the state vector
@@ -47,16 +48,16 @@ def whirling_state(N, rho, c, Fc, omega, modes=None, guess=None):
 
     def fun(X):
         u, Om, F = X[:size], X[size], X[size + 1]
-        R = model.residual(u, Om * (E @ u), F, 0.0, c)
+        R = model.residual(u, Om * (E @ u), F, 0.0, c, actuation)
         return np.concatenate([R, [u[ity], u[itx] - rho]])
 
     def jac(X):
         u, Om, F = X[:size], X[size], X[size + 1]
-        Ju, Jt = model.jacobians(u, Om * (E @ u), F, 0.0, c)
+        Ju, Jt = model.jacobians(u, Om * (E @ u), F, 0.0, c, actuation)
         K = np.zeros((size + 2, size + 2))
         K[:size, :size] = Ju + Om * (Jt @ E)
         K[:size, size] = Jt @ (E @ u)
-        K[:size, size + 1] = model.residual_dforce(u)
+        K[:size, size + 1] = model.residual_dforce(u, actuation)
         K[size, ity] = 1.0
         K[size + 1, itx] = 1.0
         return K
@@ -78,18 +79,18 @@ def richardson(h, values, ratio=2.0):
     return cols
 
 
-def beta_from_whirling(N, c, Fc, omega, gamma, a0=0.04, levels=5):
+def beta_from_whirling(N, c, Fc, omega, gamma, a0=0.04, levels=5, actuation=model.TIP):
     """beta from exact whirling at a^2 = a0^2 / 2^k, k < levels, Richardson in a^2.
 
     Returns (beta, table) with table rows (a, force - Fc, nu, beta estimate at that a).
     """
-    modes = critical_modes(N, Fc, c)
+    modes = critical_modes(N, Fc, c, actuation)
     a2 = a0**2 / 2.0 ** np.arange(levels)
     rows = []
     ests = []
     for h in a2:
         a = np.sqrt(h)
-        u, Om, F = whirling_state(N, 2 * a, c, Fc, omega, modes)
+        u, Om, F = whirling_state(N, 2 * a, c, Fc, omega, modes, actuation=actuation)
         d1, n1 = (F - Fc) / h, (-Om - omega) / h
         b = (1j * n1 - gamma * d1) / 2
         rows.append((a, F - Fc, -Om - omega, b))

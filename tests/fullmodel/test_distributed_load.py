@@ -170,8 +170,17 @@ def test_coefficients_command(capsys):
     assert "B/L^3" in v["Fc"]["meaning"] and "B/L^3" in d["load"]
     assert all(e["error"] < 1e-6 * max(abs(float(e["re"])), abs(float(e.get("im", 0))))
                for e in v.values())
-    rc, out, err = _run(capsys, "coefficients", "--scenario", "distributed-load", "--checks")
-    assert rc == 2 and out == "" and err.count("\n") == 1 and "tip follower force only" in err
+
+
+
+def test_alpha_beta_without_the_normal_form(capsys):
+    """Exact circular whirling (beta) and planar beating (alpha + beta), extrapolated to zero
+    amplitude, agree with the normal form's alpha, beta far below the pipeline comparison's 1e-6."""
+    rc, out, err = _run(capsys, "coefficients", "--scenario", "distributed-load", "--N", "24",
+                        "--checks", "--json")
+    assert rc == 0, err
+    rel = json.loads(out)["independent_checks"]["relative_difference_from_normal_form"]
+    assert rel["beta"] < 1e-9 and rel["alpha"] < 1e-7, rel
 
 
 def test_linearly_stable_run_answered_from_the_eigenvalues(capsys):
