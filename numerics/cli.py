@@ -395,6 +395,8 @@ def _coefficients(args, req, progress):
                   "integrands_sha256": req["sha"], "code": code, "prove": bool(args.prove)}
     if args.cross_route:     # only then, so the keys of earlier runs stay valid
         key_inputs["cross_route"] = True
+    if req["problem"] != problems.DEFAULT:   # the same trees over another problem's fields
+        key_inputs["scenario"] = req["problem"].name
     key = artifacts.sha256_json(key_inputs)
     cache_root = (req["out"] / "cache") if req["out"] is not None else artifacts.CACHE
     cache_path = cache_root / f"coefficients-{key[:24]}.json"
@@ -404,7 +406,8 @@ def _coefficients(args, req, progress):
     if not cached:
         t0 = time.perf_counter()
         result = compute(req["names"], req["digits"], req["drag"], req["doc"],
-                         shear_free=req["shear_free"], route=req["route"], progress=progress)
+                         shear_free=req["shear_free"], route=req["route"], progress=progress,
+                         problem=req.get("problem"))
         short = short_of(result)
         if short:
             # fewer digits than asked for are not a result: nothing is written or cached
@@ -416,7 +419,8 @@ def _coefficients(args, req, progress):
             return 1
         if args.cross_route:
             progress("the other route")
-            agree = route_digits(result, req["doc"], req["drag"], req["route"], progress=progress)
+            agree = route_digits(result, req["doc"], req["drag"], req["route"], progress=progress,
+                                 problem=req.get("problem"))
             for k, n in agree.items():
                 result.values[k]["evidence"]["two_routes"] = n
         doc = _document(req, result, code)
@@ -475,10 +479,11 @@ def _proof(result, req):
         from . import balls
     except ImportError as exc:
         raise UsageError(f"--prove needs python-flint (pip install -e '.[balls]'): {exc}") from None
-    from .series_values import is_series_problem
-    if is_series_problem(req["doc"]):
+    from .series_values import is_series_problem, linear_set
+    problem = req.get("problem", problems.DEFAULT)
+    if is_series_problem(problem):
         from .proof import series as ball_series
-        return ball_series.proof_record(result, req["doc"], req["drag"])
+        return ball_series.proof_record(result, req["doc"], req["drag"], linear_set(problem))
     return balls.proof_record(result, req["doc"], req["drag"])
 
 

@@ -168,17 +168,20 @@ def _symbols(Fc, omega, drag):
     return {"Fc": Fc, "omega": omega, "c": mp.mpf(drag.numerator) / drag.denominator}
 
 
-def closed_form_values(doc, names, dps, drag=Fraction(1, 2), work=None, progress=None):
+def closed_form_values(doc, names, dps, drag=Fraction(1, 2), work=None, progress=None,
+                       problem=None):
     """{Fc, omega, *names}: values at ``dps`` working digits by exact exponential quadrature.
 
     ``work`` (a dict, optional) receives what was built: fields, node counts, modes;
     ``progress`` (optional callable) is told each step before it starts.  A problem whose
     linear problems have a coefficient in s (the distributed load) has no exponential forms:
-    its fields are power series (:mod:`numerics.series_values`).
+    its fields are power series (:mod:`numerics.series_values`).  ``problem`` (default: the
+    document's, :func:`problem_of`) says whose linear problems the fields solve.
     """
     from . import series_values
-    if series_values.is_series_problem(doc):
-        return series_values.values(doc, names, dps, drag, "closed", work, progress)
+    if series_values.is_series_problem(doc if problem is None else problem):
+        return series_values.values(doc, names, dps, drag, "closed", work, progress,
+                                    linear=series_values.linear_set(problem or doc))
     tell = progress or (lambda text: None)
     with mp.workdps(dps):
         need = _base(needed_fields(doc, names))
@@ -222,15 +225,16 @@ class _PointFields:
 
 
 def quad_values(doc, names, dps, drag=Fraction(1, 2), method="gauss-legendre", work=None,
-                progress=None):
+                progress=None, problem=None):
     """Same as :func:`closed_form_values` by mpmath.quad (the independent cross-check route).
 
     ell_c is taken from the printed trigonometric form (crosscheck.appendix_integrands.ell_closed_form);
     a problem with power-series fields has them as point functions.
     """
     from . import series_values
-    if series_values.is_series_problem(doc):
-        return series_values.values(doc, names, dps, drag, "quad", work, progress, method=method)
+    if series_values.is_series_problem(doc if problem is None else problem):
+        return series_values.values(doc, names, dps, drag, "quad", work, progress,
+                                    linear=series_values.linear_set(problem or doc), method=method)
     from crosscheck.appendix_integrands import ell_closed_form
     tell = progress or (lambda text: None)
     with mp.workdps(dps):
@@ -606,8 +610,8 @@ def compute(names=None, digits=15, drag="1/2", doc=None, shear_free=False, route
     for _ in range(max_attempts):
         pair = (digits + g, digits + 2 * g)
         work_lo, work_hi = {}, {}
-        lo = evaluate(doc, names, pair[0], c, work=work_lo, progress=progress)
-        hi = evaluate(doc, names, pair[1], c, work=work_hi, progress=progress)
+        lo = evaluate(doc, names, pair[0], c, work=work_lo, progress=progress, problem=problem)
+        hi = evaluate(doc, names, pair[1], c, work=work_hi, progress=progress, problem=problem)
         with mp.workdps(pair[1]):
             got = {k: agreeing_digits(lo[k], hi[k], digits) for k in hi}
         attempts.append({"working_precisions": list(pair), "digits": got})
@@ -650,13 +654,14 @@ def short_of(result, digits=None):
     return {k: v["digits"] for k, v in result.values.items() if v["digits"] < want}
 
 
-def route_digits(result, doc, drag=Fraction(1, 2), route="closed", progress=None):
+def route_digits(result, doc, drag=Fraction(1, 2), route="closed", progress=None, problem=None):
     """{name: n}: the digits (normwise, at most those requested) on which the other route --
     mpmath.quad for a closed-form result, the closed form for a quad result -- evaluated at the
     result's lower working precision agrees with it (evidence "two_routes")."""
     other = {"closed": quad_values, "quad": closed_form_values}[route]
     c = parse_drag(drag) if not isinstance(drag, Fraction) else drag
-    vals = other(doc, result.names, result.working_precisions[0], c, progress=progress)
+    vals = other(doc, result.names, result.working_precisions[0], c, progress=progress,
+                 problem=problem)
     with mp.workdps(result.working_precisions[1]):
         return {k: agreeing_digits(vals[k], result.raw[k], result.digits_requested)
                 for k in result.raw}

@@ -22,6 +22,7 @@ from fractions import Fraction
 from mpmath import mp
 
 import problem as P
+from problem import problems
 
 from . import series as S
 from . import trees as T
@@ -37,6 +38,8 @@ def linear_set(doc_or_problem):
     if isinstance(doc_or_problem, dict):
         from .coefficients import problem_of
         doc_or_problem = problem_of(doc_or_problem)
+    elif isinstance(doc_or_problem, str):
+        doc_or_problem = problems.get(doc_or_problem)
     return P.linear_problems(doc_or_problem)
 
 
