@@ -89,6 +89,14 @@ def coefficient_info(problem, c) -> dict:
             "evidence": ev["text"]}
 
 
+def actuation_info(pb) -> dict:
+    """What dF means for ``pb``: its actuation, the load's meaning and units."""
+    a = pb.actuation
+    return {"kind": a.kind, "parameter": a.parameter, "meaning": a.meaning, "units": a.units,
+            "dF": f"{a.parameter} - {a.threshold}: the distance of the {a.meaning} from its "
+                  f"threshold (units {a.units})"}
+
+
 def _lab(pb, c, parameters, info):
     """The lab frame's document and its states [(State, digits, limit)]."""
     from . import records
@@ -100,6 +108,7 @@ def _lab(pb, c, parameters, info):
     report = st.state_digit_report(c, dF, G, res, max_digits=records.DOUBLE_DIGITS)
     doc = {"command": "states", "scenario": pb.name,
            "inputs": {"dF": _echo(parameters["dF"]), "G": _echo(parameters["G"])},
+           "actuation": actuation_info(pb),
            "coefficients": coefficient_info(pb, c) if info is None else info,
            "conventions": records.CONVENTIONS, "digits_basis": records.STATES_BASIS,
            "states": [records._state_doc(s, c, *report[s.name]) for s in res],
@@ -140,7 +149,9 @@ def catalogue(problem, coefficients, *, info=None, **parameters):
     frame: [(State, digits, limit)]; forcing frame: [(B, record)]) for a caller's own lines."""
     pb = _problem.get(problem)
     if model.equivariant(pb):
-        if pb.name != "steady-shear":
+        # the lab-frame catalogue is that of eq. (amplitude shear): any problem whose derived
+        # equation has its form (the closed forms of section 4 registered as its physics)
+        if not pb.steady_shear or model.PHYSICS.get(pb.name) != "dynamics.closed_forms":
             raise ValueError(f"{pb.name}: no states catalogue yet (its states are those of "
                              "steady-shear at G = 0)")
         return _lab(pb, coefficients, parameters, info)

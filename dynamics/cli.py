@@ -41,7 +41,10 @@ from .records import (CONVENTIONS, DOUBLE_DIGITS, KIND_TEXT, MARGINAL_TEXT,  # n
 
 PROG = "dynamics"
 #: the problems ``states`` catalogues (dynamics.catalogue)
-STATE_SCENARIOS = ("steady-shear", "oscillatory-shear")
+STATE_SCENARIOS = ("steady-shear", "oscillatory-shear", "distributed-load")
+#: the lab-frame problems whose amplitude equation has the paper's form (eq. amplitude shear):
+#: thresholds and states by the same closed forms, each from its own coefficients file
+LAB_SCENARIOS = ("steady-shear", "distributed-load")
 #: double-precision range of the rate scale r0 = |gamma dF| + (|xi_par| + |xi_perp|) G^2: the
 #: amplitude is ~ r0^(1/2) and the cubic terms ~ r0^(3/2), which must stay far from over- and
 #: underflow (1e+-308) for the states, their growth rates and the runs
@@ -115,7 +118,9 @@ def _parser():
                        help="shear rate G >= 0 (default 1)")
         clikit.add_out_file(s)
 
-    common(command("thresholds", "Hopf and secondary thresholds with verified digits"), dF=False)
+    t = command("thresholds", "Hopf and secondary thresholds with verified digits")
+    common(t, dF=False)
+    clikit.add_scenario(t, "steady-shear", LAB_SCENARIOS)
     s = command("states", "quasi-steady states and their stability at (dF, G), or at (dF, Go, "
                           "detuning) for --scenario oscillatory-shear")
     common(s)
@@ -145,8 +150,15 @@ def _coefficients(args):
     """The coefficient set asked for and a description of it (file, drag, digits, evidence)."""
     if args.coefficients is not None and args.drag is not None:
         raise UsageError("give --coefficients FILE or --drag C, not both")
+    scenario = getattr(args, "scenario", "steady-shear")
+    if scenario != "steady-shear" and args.drag is not None:
+        raise UsageError(f"--drag computes the paper's problem's coefficients; --scenario {scenario} "
+                         "reads its own file (pass --coefficients FILE for another one)")
     try:
-        if args.drag is not None:
+        if args.drag is None and args.coefficients is None and scenario != "steady-shear":
+            from . import model
+            c = coef_mod.load(model.coefficients_path(scenario))
+        elif args.drag is not None:
             c = coef_mod.for_drag(args.drag, log=lambda line: print(f"{PROG}: {line}",
                                                                     file=sys.stderr),
                                   shown=_shown_path)
@@ -217,13 +229,20 @@ def cmd_thresholds(args):
             out[k] = {"value": shown, "over_G2": str(x) if x.digits else shown, "digits": x.digits}
     labels = {"dF_par": "dF_par", "dF_perp": "dF_perp", "dF_W": "dF_W",
               "dF_W_minus_dF_par": "dF_W - dF_par"}
-    doc = {"command": "thresholds", "inputs": {"G": args.G.echo()}, "coefficients": info,
+    from problem.problems import get as _get_problem
+
+    from .catalogue import actuation_info
+    act = actuation_info(_get_problem(args.scenario))
+    doc = {"command": "thresholds", "scenario": args.scenario, "inputs": {"G": args.G.echo()},
+           "actuation": act, "coefficients": info,
            "meaning": {"value": "the threshold dF at this G (decimal string of its verified "
                                 "digits)", "over_G2": "the same divided by G^2",
                        "dF_par": "eq. (thresholds a)", "dF_perp": "eq. (thresholds b)",
                        "dF_W": "eq. (threshold W)"},
            "digits_basis": basis, "thresholds": out}
     lines = [f"G = {args.G.text}   ({_coef_line(info)})"]
+    if args.scenario != "steady-shear":
+        lines.append(f"{args.scenario}: dF = {act['dF']}")
     lines += [f"{labels[k]:<14} = {o['value']}   [{o['digits']} digits verified]"
               for k, o in out.items()]
     lines.append(f"({basis})")

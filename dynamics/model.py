@@ -36,12 +36,13 @@ __all__ = ["LayoutCoefficients", "load", "params", "kernel", "equivariant", "coe
 #: problem name -> the module of its closed forms (problem-specific physics: the paper's section 4
 #: for the lab-frame problems, the response cubic and the tongue width for the oscillatory shear)
 PHYSICS = {"steady-shear": "dynamics.closed_forms", "shear-free": "dynamics.closed_forms",
-           "oscillatory-shear": "dynamics.resonance"}
+           "oscillatory-shear": "dynamics.resonance", "distributed-load": "dynamics.closed_forms"}
 #: problem name -> "module:function" writing its figures, ``function(c, out_dir)`` with ``c`` the
 #: problem's coefficients (:func:`load`; dynamics.coefficients.load for steady shear), returning
 #: the paths or (path, "wrote" | "unchanged") pairs; ``figures`` draws them in this order
 FIGURES = {"steady-shear": "dynamics.figures:make_all",
-           "oscillatory-shear": "dynamics.response_figures:make_all"}
+           "oscillatory-shear": "dynamics.response_figures:make_all",
+           "distributed-load": "dynamics.actuation_figures:make_all"}
 
 
 class LayoutCoefficients:
