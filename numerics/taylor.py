@@ -29,6 +29,7 @@ remainder bounds of its derivatives, from the solver's majorant (:mod:`numerics.
 """
 from __future__ import annotations
 
+import functools
 import operator
 from fractions import Fraction
 
@@ -74,13 +75,6 @@ class TaylorBasis:
     def point(s):
         return s if isinstance(s, (mp.mpf, mp.mpc)) else mp.mpf(s)
 
-    @staticmethod
-    def magnitude(c):
-        """A cheap magnitude of a coefficient (within a factor sqrt 2 of |c|)."""
-        if isinstance(c, mp.mpc):
-            return max(abs(c.real), abs(c.imag))
-        return abs(c)
-
     def unit(self):
         """The relative size of the truncation: 2^-p at the working precision."""
         return mp.eps
@@ -95,15 +89,16 @@ class TaylorBasis:
 
     def trim(self, coefs):
         """(coefs, dropped): the list cut where the dropped tail's sum |c_n| is at most the
-        unit times the whole sum (a non-rigorous basis reports dropped = 0)."""
-        mags = [self.magnitude(c) for c in coefs]
-        total = mp.fsum(mags)
-        if not total:
+        unit times the whole sum (a non-rigorous basis reports dropped = 0).  Decided on binary
+        exponents: |c| < 2^e(c), max |c| >= 2^(E-1), so dropping every c_n of a tail with
+        e(c_n) + bits(len) <= E - 1 - prec drops at most 2^-prec max |c|."""
+        ex = [_exponent(c) for c in coefs]
+        top = max(ex, default=None)
+        if top is None:
             return [], 0
-        tol = self.unit() * total
-        acc, n = 0, len(coefs)
-        while n > 1 and acc + mags[n - 1] <= tol:
-            acc += mags[n - 1]
+        limit = top - 1 - mp.prec - len(coefs).bit_length()
+        n = len(coefs)
+        while n > 1 and ex[n - 1] <= limit:
             n -= 1
         return coefs[:n], 0
 
@@ -113,6 +108,21 @@ class TaylorBasis:
 
     def zero_rad(self):
         return 0
+
+
+def _exponent(c):
+    """e with |c| < 2^e (a very negative e for an exact zero), from the binary representation."""
+    if isinstance(c, mp.mpc):
+        parts = (c.real._mpf_, c.imag._mpf_)
+    elif isinstance(c, mp.mpf):
+        parts = (c._mpf_,)
+    else:
+        parts = (mp.mpf(c)._mpf_,)
+    best = -(1 << 62)
+    for _sign, man, exp, bc in parts:
+        if man:
+            best = max(best, exp + bc + 1)
+    return best
 
 
 def _fixed(coefs, prec):
@@ -139,22 +149,25 @@ def _fixed(coefs, prec):
     return [to_int(a) for a, _ in parts], [to_int(b) for _, b in parts], e
 
 
+@functools.lru_cache(maxsize=256)
+def _bias(k, n):
+    """sum_(i<n) 2^(k-1) 2^(k i): added to a packed number, every k-bit digit becomes
+    nonnegative (|digit| < 2^(k-1)), so the digits are plain bytes with no carries between them."""
+    return (((1 << (k * n)) - 1) // ((1 << k) - 1)) << (k - 1)
+
+
 def _pack(ints, k):
-    total = 0
-    for v in reversed(ints):
-        total = (total << k) + v
-    return total
+    """sum_i ints[i] 2^(k i) (k a multiple of 8, |ints[i]| < 2^(k-1)), in linear time."""
+    kb, half = k // 8, 1 << (k - 1)
+    raw = b"".join((v + half).to_bytes(kb, "little") for v in ints)
+    return int.from_bytes(raw, "little") - _bias(k, len(ints))
 
 
 def _unpack(total, k, n):
-    out, mask, half = [], (1 << k) - 1, 1 << (k - 1)
-    for _ in range(n):
-        r = total & mask
-        if r >= half:
-            r -= 1 << k
-        out.append(r)
-        total = (total - r) >> k
-    return out
+    """The n signed k-bit digits of total = sum_i r_i 2^(k i), |r_i| < 2^(k-1)."""
+    kb, half = k // 8, 1 << (k - 1)
+    raw = (int(total) + _bias(k, n)).to_bytes(kb * n, "little")
+    return [int.from_bytes(raw[i * kb:(i + 1) * kb], "little") - half for i in range(n)]
 
 
 def _fixed_mul(p, q):
@@ -169,6 +182,7 @@ def _fixed_mul(p, q):
         return [mp.mpf(0)] * n
     (pr, pi, ep), (qr, qi, eq) = fp, fq
     k = 2 * (prec + 8) + max(len(p), len(q)).bit_length() + 4
+    k += -k % 8
     A, B, Cc, Dd = (_BIG(_pack(x, k)) for x in (pr, pi, qr, qi))
     rr, ii = A * Cc, B * Dd
     mixed = (A + B) * (Cc + Dd) - rr - ii

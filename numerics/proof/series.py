@@ -171,6 +171,8 @@ def _free_rows(problem, env, N, extra=()):
     m = problem.order
     sols = []
     for ini, src in list(extra) + [(S._unit(k, m), ()) for k in free]:
+        if N - m + 1 <= len(src):      # the majorant's recurrence holds beyond the source
+            raise BallError("series degree too low for the source")
         polys, c = ball_series(problem, env, ini, N, src)
         sols.append((c, ball_tails(c, polys)))
     return free, rows, sols
