@@ -211,27 +211,25 @@ def _rho(alphas, M):
 
 def tail_bounds(c, polys, orders=DERIVATIVES):
     """[T_0, ..., T_orders]: bounds of the remainders of f^(j) - (sum_(n<=N) c_n s^n)^(j) on
-    [0, 1] from the majorant (module docstring), floats (inf if the bound does not apply yet:
-    rho (1 + 1/(N+1))^j >= 1).  ``c`` must reach N >= m - 1 + d."""
+    [0, 1] from the majorant (module docstring), as 53-bit mpf (no underflow at any precision;
+    inf if the bound does not apply yet: rho (1 + 1/(N+1))^j >= 1).  ``c`` must reach
+    N >= m - 1 + d."""
     m = len(polys) - 1
     N = len(c) - 1
     kap, alphas = majorant_rates(polys)
     d = len(alphas) - 1
     M = N - m + 1
     if M - d < 1:
-        return [math.inf] * (orders + 1)
-    b = {}
-    for n in range(M - d, M + 1):
-        b[n] = max(float(_magnitude(c[n + i])) * _ff(n + i, i) / kap ** i for i in range(m))
+        return [mp.inf] * (orders + 1)
     rho = _rho(alphas, M)
-    logC = max((math.log(b[n]) - n * math.log(rho)) if b[n] > 0 else -math.inf for n in b)
-    out = []
-    for j in range(orders + 1):
-        q = rho * (1 + 1 / (N + 1)) ** j
-        if q >= 1 or logC == -math.inf:
-            out.append(math.inf if q >= 1 else 0.0)
-            continue
-        out.append(math.exp(logC + j * math.log(N + 1) + (N + 1) * math.log(rho)) / (1 - q))
+    with mp.workprec(53):
+        K, r = mp.mpf(kap), mp.mpf(rho)
+        C = max(max(abs(_magnitude(c[n + i])) * _ff(n + i, i) / K ** i for i in range(m)) / r ** n
+                for n in range(M - d, M + 1))
+        out = []
+        for j in range(orders + 1):
+            q = r * (1 + mp.mpf(1) / (N + 1)) ** j
+            out.append(mp.inf if q >= 1 else C * mp.mpf(N + 1) ** j * r ** (N + 1) / (1 - q))
     return out
 
 
@@ -251,13 +249,16 @@ def choose_degree(polys, initials, dps, source=(), orders=DERIVATIVES):
     which every solution's tail bounds T_0..T_orders are below 10^-dps times its size
     max(1, sum |c_n|)."""
     N = _degree_guess(polys, dps)
-    eps = 10.0 ** (-dps)
+    with mp.workprec(53):
+        eps = mp.mpf(10) ** (-dps)
     for _ in range(40):
         sols = [series_coefficients(polys, ini, N, src) for ini, src in zip(initials, source)]
         ok = True
         for c in sols:
-            size = max(1.0, float(sum(_magnitude(x) for x in c)))
-            if any(t > eps * size for t in tail_bounds(c, polys, orders)):
+            with mp.workprec(53):
+                size = max(1, mp.fsum(_magnitude(x) for x in c))
+                bad = any(t > eps * size for t in tail_bounds(c, polys, orders))
+            if bad:
                 ok = False
                 break
         if ok:
