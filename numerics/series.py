@@ -244,10 +244,11 @@ def _degree_guess(polys, dps):
     return n
 
 
-def choose_degree(polys, initials, dps, source=(), orders=DERIVATIVES):
+def choose_degree(polys, initials, dps, source=None, orders=DERIVATIVES):
     """(N, [coefficient lists]): the smallest degree (from a guess, raised by a quarter) at
     which every solution's tail bounds T_0..T_orders are below 10^-dps times its size
-    max(1, sum |c_n|)."""
+    max(1, sum |c_n|).  ``source``: one source per initial vector (default: homogeneous)."""
+    source = [()] * len(initials) if source is None else source
     N = _degree_guess(polys, dps)
     with mp.workprec(53):
         eps = mp.mpf(10) ** (-dps)

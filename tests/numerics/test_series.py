@@ -158,3 +158,16 @@ def test_cli_prints_the_load_density_threshold_with_its_meaning(tmp_path):
     assert out["values"]["Fc"]["digits"] == 12 and out["values"]["gamma"]["digits"] == 12
     assert "power series" in out["provenance"]["method"]
     assert (tmp_path / "out" / "coefficients_distributed_load.json").exists()
+
+
+def test_degree_choice_holds_beyond_the_double_exponent_range():
+    """At 400 digits the tail bound is below 10^-400 (a float bound would underflow to 0 and
+    pass any degree)."""
+    with mp.workdps(420):
+        polys = S.ode_polynomials(DIST["varphi"], {"F": mp.mpf(76), "lambda": mp.mpc(0, 197)})
+        N, (c,) = S.choose_degree(polys, [[0, 0, 1, 0]], 400)
+        N300, _ = S.choose_degree(polys, [[0, 0, 1, 0]], 300)
+        assert N > N300
+        assert all(t < mp.mpf(10) ** -400 * mp.fsum(abs(x) for x in c)
+                   for t in S.tail_bounds(c, polys, 3))
+        assert S.tail_bounds(c[:N300 + 1], polys, 0)[0] > mp.mpf(10) ** -400
