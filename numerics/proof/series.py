@@ -201,11 +201,12 @@ def _krawczyk(problem, x, r, N):
         raise BallError("the Jacobian of the boundary determinant is singular at the start")
     Y = [[(Jm[1][1] / det).mid(), (-Jm[0][1] / det).mid()],
          [(-Jm[1][0] / det).mid(), (Jm[0][0] / det).mid()]]
-    K, norm, step = [], 0.0, []
+    K, norm, step = [], arb(0), []
     for i in range(2):
         st = Y[i][0] * fx[0] + Y[i][1] * fx[1]
         row = [(1 if i == j else 0) - (Y[i][0] * J[0][j] + Y[i][1] * J[1][j]) for j in range(2)]
-        norm = max(norm, float(sum(abs(cij).upper() for cij in row)))
+        rs = upper(sum((abs(cij).upper() for cij in row), arb(0)))
+        norm = rs if rs > norm else norm
         K.append(x[i] - st + row[0] * dx[0] + row[1] * dx[1])
         step.append(st)
     return X, K, norm, step
@@ -344,7 +345,8 @@ def enclose_series(doc, names, dps, drag=Fraction(1, 2), linear=None):
                             "Krawczyk box (D the boundary determinant of the series solutions)",
                    "proven": True,
                    "how": f"Krawczyk test K(X) in int X with validated series (degree {N}, "
-                          f"majorant remainders), contraction {contraction:.1e}"}]
+                          f"majorant remainders), contraction ||I - Y J(X)|| <= "
+                          f"{contraction.str(2, radius=False)}"}]
         claims += _bvp_claims(linear, fields, Fc, omega)
         from .enclosure import BallEvaluator
         ev = BallEvaluator({"Fc": Fc, "omega": omega, "c": acb(fmpq(drag.numerator, drag.denominator))},
