@@ -33,6 +33,11 @@ RESULTS_MD = ROOT / "docs" / "RESULTS.md"
 DATA = ROOT / "docs" / "data"
 COEFFICIENTS = ROOT / "generated" / "coefficients.json"
 OSCILLATORY = ROOT / "generated" / "coefficients_oscillatory_shear.json"
+DISTRIBUTED = ROOT / "generated" / "coefficients_distributed_load.json"
+#: tip force against distributed load (python -m dynamics figures: dynamics.actuation_figures)
+ACTUATIONS = ROOT / "figures" / "actuation_comparison.json"
+#: the full model's resolution for the distributed load (its default) and its check
+DISTRIBUTED_N, DISTRIBUTED_N_CHECK = 40, 30
 VALIDITY = ROOT / "figures" / "fullmodel_validity.json"
 #: the diagrams in G at fixed dF (python -m validation diagram --out-dir figures)
 DIAGRAMS = sorted((ROOT / "figures").glob("diagram_dF*.json"))
@@ -97,8 +102,25 @@ def fullmodel_coefficients_data():
             "drags": out}
 
 
+def fullmodel_distributed_data():
+    """The full model's Fc, omega and coefficients of the distributed load at N =
+    :data:`DISTRIBUTED_N` with their error estimates (the difference with
+    :data:`DISTRIBUTED_N_CHECK`), c = 1/2; the pipeline's are read from its generated file."""
+    from fullmodel.coefficients import coefficients
+    from fullmodel.model import DISTRIBUTED
+    fm = coefficients(0.5, N=DISTRIBUTED_N, N_check=DISTRIBUTED_N_CHECK, actuation=DISTRIBUTED)
+    row = {}
+    for k in ("Fc", "omega", *NAMES):
+        z = complex(fm[k].value)
+        row[k] = {"full_model": [z.real, z.imag], "error": fm[k].error}
+    return {"command": "python -m docs.results data", "scenario": "distributed-load",
+            "drag": "1/2", "N": DISTRIBUTED_N, "N_check": DISTRIBUTED_N_CHECK,
+            "error": "difference between N and N_check", "values": row}
+
+
 DATA_FILES = {"drag_table.json": drag_table_data,
-              "fullmodel_coefficients.json": fullmodel_coefficients_data}
+              "fullmodel_coefficients.json": fullmodel_coefficients_data,
+              "fullmodel_distributed_load.json": fullmodel_distributed_data}
 
 
 def write_data(names=None, stream=sys.stdout):
@@ -409,6 +431,94 @@ def _switch_values():
     return lines
 
 
+def _actuations():
+    """Tip force against distributed load: the coefficients side by side (generated files), the
+    thresholds' shear coefficients, the onset selection and the sequence in G
+    (figures/actuation_comparison.json), and the full model against the pipeline for the load."""
+    from fullmodel.coefficients import significant
+    tip, dist = _read(COEFFICIENTS)["values"], _read(DISTRIBUTED)["values"]
+    comp = _read(ACTUATIONS)
+    recs = [comp["actuations"][n] for n in ("steady-shear", "distributed-load")]
+    n = 8
+    lines = ["## Tip force against distributed load", "",
+             "The follower load of density F along the tangent (no tip force; F in B/L^3, the "
+             "total load F B/L^2) goes through the same derivation, numerics, kernel and "
+             "dynamics as the tip force (`--scenario distributed-load`; the files it touched: "
+             "`docs/EXTENDING.md`). The derivation shows that its amplitude equation has the "
+             "form of eq. (amplitude shear) (every structure check of "
+             "`derivation/amplitude.py` holds symbolically); its coefficients are quadratures "
+             "of entire functions (the base compression F (1 - s) makes the linear operator's "
+             "coefficient variable), evaluated on Taylor polynomials. Values: "
+             f"`generated/coefficients*.json` rounded to {n} digits (all verified by two "
+             "precisions; the proven digits are in the files); thresholds and states: "
+             "`figures/actuation_comparison.json` (`python -m dynamics figures`), the shifts "
+             "dF_X/G^2 divided by Fc with their digits by interval arithmetic.", "",
+             "| | tip follower force (B/L^2) | distributed follower load (B/L^3) |",
+             "|---|---|---|"]
+    for k in ("Fc", "omega", "gamma", "xi_par", "xi_perp", "alpha", "beta"):
+        lines.append(f"| {k} | {_normwise_round(tip[k], n)} | {_normwise_round(dist[k], n)} |")
+    for k, label in (("dF_par", "in-plane Hopf shift dF_par/(G^2 Fc)"),
+                     ("dF_perp", "out-of-plane Hopf shift dF_perp/(G^2 Fc)"),
+                     ("dF_W", "whirling threshold dF_W/(G^2 Fc)")):
+        lines.append(f"| {label} | " + " | ".join(r["relative_over_G2"][k]["value"] for r in recs)
+                     + " |")
+    lines.append("| stable just above onset, G = 0 | "
+                 + " | ".join(", ".join(r["onset"]["stable"]) for r in recs) + " |")
+
+    def sequence(r):
+        parts = []
+        for run in r["sequence"][1:]:
+            names = " + ".join(run["stable"]) or "none"
+            if parts and parts[-1][0] == names:
+                parts[-1][2] = run["G_to"]
+            else:
+                parts.append([names, run["G_from"], run["G_to"]])
+        return "; ".join(f"{a} ({lo:.3g} < G < {hi:.3g})" if hi < comp["G_MAX"] else
+                         f"{a} (G > {lo:.3g})" for a, lo, hi in parts)
+    lines.append(f"| stable states in G at (F - Fc)/Fc = {comp['DF_OVER_FC']:g} | "
+                 + " | ".join(sequence(r) for r in recs) + " |")
+    agree = all(not run["disagree"] for r in recs for run in r["sequence"])
+    onset = [", ".join(r["onset"]["stable"]) for r in recs]
+    said = (f"Both actuations select {onset[0]} at onset." if onset[0] == onset[1] else
+            f"The tip force selects {onset[0]} at onset, the distributed load {onset[1]}.")
+    ratio = {k: float(recs[1]["relative_over_G2"][k]["value"])
+             / float(recs[0]["relative_over_G2"][k]["value"]) for k in ("dF_par", "dF_perp", "dF_W")}
+    order = ["above" if float(r["relative_over_G2"]["dF_W"]["value"])
+             > float(r["relative_over_G2"]["dF_par"]["value"]) else "below" for r in recs]
+    lines += ["", f"{said} Relative to its threshold, shear moves the distributed load's "
+              f"in-plane Hopf threshold {ratio['dF_par']:.3g} times as far as the tip force's, "
+              f"its out-of-plane one {ratio['dF_perp']:.3g} times, its whirling threshold "
+              f"{ratio['dF_W']:.3g} times; the whirling threshold lies {order[0]} the in-plane "
+              f"Hopf curve for the tip force and {order[1]} it for the distributed load. The "
+              "sequences are the states catalogue's verdicts (`dynamics states`) between the "
+              "switch values, "
+              + ("checked on a grid of " + str(comp["N_SCAN"]) + " points in G with no point "
+                 "disagreeing." if agree else "with grid points that disagree (see the data "
+                 "file)."),
+              "", "![tip force against distributed load](../figures/fig_actuation_comparison.png)",
+              ""]
+    doc = _read(DATA / "fullmodel_distributed_load.json")
+    lines += ["The full model with the distributed load (`python -m fullmodel coefficients "
+              f"--scenario distributed-load`, N = {doc['N']}, its error estimate the difference "
+              f"with N = {doc['N_check']}) against the pipeline (`docs/data/"
+              "fullmodel_distributed_load.json`, `python -m docs.results data`; "
+              "`tests/fullmodel/test_distributed_load.py` asserts 1e-8 for gamma, xi and 1e-6 "
+              "relative for alpha, beta):", "",
+              "| coefficient | full model | pipeline | difference (relative) | full-model error estimate |",
+              "|---|---|---|---|---|"]
+    for k in ("Fc", "omega", "gamma", "xi_par", "xi_perp", "alpha", "beta"):
+        e = doc["values"][k]
+        zr, zi = e["full_model"]
+        p = dist[k]
+        pz = complex(float(p["re"]), float(p.get("im") or 0))
+        diff = abs(complex(zr, zi) - pz)
+        fm = (_complex(significant(zr, e["error"]), significant(zi, e["error"]))
+              if k not in ("Fc", "omega") else significant(zr, e["error"]))
+        lines.append(f"| {k} | {fm} | {_normwise_round(p, 15)} | {_sig(diff)} "
+                     f"({_sig(diff / abs(pz))}) | {_sig(e['error'])} |")
+    return lines
+
+
 def _not_regenerated():
     return ["## Full-model runs in time", "",
             "Not regenerated by this command (each table needs full-model runs in time, minutes "
@@ -451,7 +561,7 @@ def build() -> str:
               "differs from what the command writes. Every number says its digits and their "
               "evidence."],
              VERIFIED.strip().splitlines(), _reproduced(), _drag_table(), _oscillatory(),
-             _fullmodel_coefficients(),
+             _fullmodel_coefficients(), _actuations(),
              _validity(), _switch_values(), _not_regenerated(), _performance()]
     return "\n\n".join("\n".join(p) for p in parts) + "\n"
 
