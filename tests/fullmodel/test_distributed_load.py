@@ -236,3 +236,19 @@ def test_compiled_residual_and_jacobians_match_model(planar):
     assert np.all(P[6:9, :, N] == 0)
     assert np.allclose(P[6:9, 3:6, 0], J0.reshape(12, n, 12, n)[6:9, 0, 3:6, 0], rtol=0,
                        atol=1e-13 * F)
+
+
+def test_coefficients_agree_with_the_pipeline(coefs):
+    """The full model's coefficients of the load (N = 40) against the pipeline's (read from
+    generated/coefficients_distributed_load.json only to compare): gamma, xi to 1e-8 and alpha,
+    beta to 1e-6 relative, each within ten times the difference between N = 32 and 40."""
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[2] / "generated" / "coefficients_distributed_load.json"
+    ref = json.loads(path.read_text())["values"]
+    for k, tol in (("Fc", 1e-12), ("omega", 1e-12), ("gamma", 1e-8), ("xi_par", 1e-8),
+                   ("xi_perp", 1e-8), ("alpha", 1e-6), ("beta", 1e-6)):
+        z = complex(float(ref[k]["re"]), float(ref[k].get("im") or 0))
+        diff = abs(complex(coefs[40][k]) - z)
+        assert diff <= tol * abs(z), (k, coefs[40][k], z)
+        est = abs(complex(coefs[40][k]) - complex(coefs[32][k]))
+        assert diff <= 10 * max(est, 1e-15 * abs(z)), (k, diff, est)
