@@ -65,6 +65,7 @@ MODULES = [
     "fullmodel_time",
     "fullmodel_orbits",
     "oscillatory",
+    "distributed",
 ]
 
 
