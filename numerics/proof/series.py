@@ -62,11 +62,12 @@ def _abs_up(x):
     return abs(acb(x)).upper()
 
 
-def _parts(x):
-    """The value and derivative components of a coefficient (a Jet or a ball)."""
+def _leaves(x):
+    """Every component of a coefficient: a ball, or a jet's value and derivatives (jets of jets
+    for second derivatives), flattened."""
     if isinstance(x, S.Jet):
-        return x.v, list(x.d)
-    return x, []
+        return _leaves(x.v) + _leaves(x.d[0]) + _leaves(x.d[1])
+    return [x]
 
 
 def ball_series(problem, env, initial, N, source=()):
@@ -77,24 +78,19 @@ def ball_series(problem, env, initial, N, source=()):
 
 
 def _row_sums(polys, kap):
-    """[alpha_j]: upper bounds of the row norms of the scaled system's A_j, of the augmented
-    system when the coefficients are jets (module docstring)."""
+    """[alpha_j]: upper bounds of the row norms of the scaled system's A_j; with jet
+    coefficients, of the augmented system of the derivatives (a block row of Y_p is A Y_p + A_p Y,
+    of Y_pq also A_p Y_q + A_q Y_p + A_pq Y: every block row's norm is at most the sum over all
+    components)."""
     m = len(polys) - 1
     deg = max(len(p) for p in polys[:-1])
     K = arb(kap)
     out = []
     for j in range(deg):
-        val, der = arb(0), None
+        row = arb(0)
         for k, p in enumerate(polys[:-1]):
-            if j >= len(p):
-                continue
-            v, ds = _parts(p[j])
-            w = K ** (k - m + 1)
-            val += _abs_up(v) * w
-            if ds:
-                der = [arb(0)] * len(ds) if der is None else der
-                der = [a + _abs_up(d) * w for a, d in zip(der, ds)]
-        row = val + (max((upper(d) for d in der), key=lambda x: float(x)) if der else arb(0))
+            if j < len(p):
+                row += sum((_abs_up(x) for x in _leaves(p[j])), arb(0)) * K ** (k - m + 1)
         out.append(upper(row) if j else upper(max(row, K, key=lambda x: float(x.upper()))))
     return out
 
@@ -104,8 +100,7 @@ def _b(c, n, m, kap):
     K = arb(kap)
     best = arb(0)
     for i in range(m):
-        v, ds = _parts(c[n + i])
-        for x in [v] + ds:
+        for x in _leaves(c[n + i]):
             t = _abs_up(x) * S._ff(n + i, i) / K ** i
             if t > best:
                 best = upper(t)
@@ -118,7 +113,7 @@ def ball_tails(c, polys):
     apply at this degree."""
     m = len(polys) - 1
     N = len(c) - 1
-    fl = [[p[j].v if isinstance(p[j], S.Jet) else p[j] for j in range(len(p))] for p in polys]
+    fl = [[_leaves(x)[0] for x in p] for p in polys]
     kap_f, _ = S.majorant_rates([[complex(acb(x).mid()) if not isinstance(x, int) else x
                                   for x in p] for p in fl])
     kap = arb(_arb_exact(mp.mpf(kap_f)))
@@ -146,10 +141,10 @@ def ball_tails(c, polys):
 
 
 def _widen(x, t):
-    r = acb(arb(0, t), arb(0, t))
+    """Every component of x (a ball or a jet of any depth) widened by the square of half-side t."""
     if isinstance(x, S.Jet):
-        return S.Jet(x.v + r, (x.d[0] + r, x.d[1] + r))
-    return acb(x) + r
+        return S.Jet(_widen(x.v, t), (_widen(x.d[0], t), _widen(x.d[1], t)))
+    return acb(x) + acb(arb(0, t), arb(0, t))
 
 
 def _boundary_values(c, tail):
