@@ -127,6 +127,7 @@ def _convert(parser):
 
 
 from . import cli_orbit  # noqa: E402,F401  (registers orbit and diagram)
+from . import cli_orders  # noqa: E402,F401  (registers orders)
 
 
 def _progress(text):
