@@ -362,7 +362,10 @@ MEANING = {
                                      "used rows (their trend shows whether the fit is asymptotic)",
     "orders.<n>.available": "false with why: what the order lacks (its coefficients file, its "
                             "predictions)",
-    "expected": "the slopes order n should show: n against dF, 2n against G",
+    "expected": "the slopes order n should show: n against dF, 2n against G; at fixed G > 0 "
+                "(ladder elliptical) the order-n error keeps a part in G^2 as dF -> 0 (it may "
+                "change sign along the ladder), so its slope is not the order's: the ladder at "
+                "fixed lambda = dF / G^2 (elliptical_lambda) shrinks dF and G^2 together",
     "nu": "nu = Omega - omega, Omega the tip orbit's angular frequency and omega the Hopf "
           "frequency, the full model's own (its N) and the pipeline's (generated/coefficients"
           ".json) each; Omega is recorded beside",
@@ -439,6 +442,8 @@ def order_errors_fig(doc):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from matplotlib.ticker import NullFormatter
+
     from fullmodel.figures import STYLE
     G_ell = doc["settings"]["G_elliptical"]
     with plt.rc_context(STYLE):
@@ -467,8 +472,14 @@ def order_errors_fig(doc):
                                 alpha=0.3, markerfacecolor="none")
             ax.set_xscale("log")
             ax.set_yscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())
             ax.set_ylabel("relative error of the amplitude equation")
             ax.legend(loc="best")
+            flips = _sign_changes(doc, names)
+            if flips:
+                ax.text(0.98, 0.02, "signed error changes sign along the ladder: "
+                        + ", ".join(LABELS[n] for n in flips), transform=ax.transAxes,
+                        ha="right", va="bottom", fontsize=7)
         axes[0].set_title("G = 0: relative error against dF")
         axes[1].set_title(f"elliptical whirling, G = {G_ell:g}: relative error against dF")
         lam = doc["settings"].get("lambda_elliptical")
@@ -479,6 +490,20 @@ def order_errors_fig(doc):
         axes[3].set_xlabel(r"$\mathcal{G}$")
         fig.canvas.draw()
     return fig
+
+
+def _sign_changes(doc, names) -> list:
+    """The observables of ``names`` whose signed order-1 error changes sign along its ladder (a
+    zero crossing there: the error is not one power of the ladder's variable)."""
+    od = doc["orders"].get("1", {})
+    out = []
+    for name in names:
+        rows = od.get("series", {}).get(name, {}).get("rows", [])
+        signs = {math.copysign(1, r["signed_relative_error"]) for r in rows
+                 if r.get("signed_relative_error")}
+        if len(signs) > 1:
+            out.append(name)
+    return out
 
 
 def order_errors_figure(doc, out_dir) -> list:
