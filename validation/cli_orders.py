@@ -25,7 +25,8 @@ def _ladder(text):
     return sorted(floats(positive_float, max_count=40)(text))
 
 
-@APP.subcommand("orders", "the full model's observables (dF ladder at G = 0 and at one G > 0) "
+@APP.subcommand("orders", "the full model's observables (dF ladders at G = 0, at one G > 0 "
+                "and at one dF / G^2) "
                 "and Hopf curves (G ladder) against the amplitude equation at each order, the "
                 "slopes of the errors; order_errors.json and fig_order_errors into --out-dir DIR "
                 "(default figures/)", out_dir=True)
