@@ -45,6 +45,7 @@ derive: $(STAMP)
 	$(PY) -m derivation derive --shear-free
 	$(PY) -m derivation derive --scenario oscillatory-shear
 	$(PY) -m derivation derive --scenario distributed-load
+	$(PY) -m derivation derive --order 2
 	$(PY) -m numerics coefficients --digits $(DIGITS) --prove --main-job
 	$(PY) -m numerics coefficients --scenario oscillatory-shear --digits $(DIGITS) --prove --main-job
 	$(PY) -m numerics coefficients --scenario distributed-load --digits $(DIGITS) --prove --main-job

@@ -30,6 +30,7 @@ stage, are gone: ``python -m numerics coefficients|drag-table``.)
 """
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import os
 import platform
@@ -47,7 +48,7 @@ HERE = Path(__file__).resolve().parent
 #: sources whose text determines the derivation's outputs (the code part of the cache key)
 SOURCES = ("symbols.py", "rewrite.py", "model.py", "expansion.py", "solutions.py", "secularity.py",
            "amplitude.py", "integrands.py", "latex.py", "latex_display.py", "derive.py", "scenarios.py",
-           "scenario_documents.py")
+           "scenario_documents.py", "next_order.py", "latex_next.py")
 SCHEMA = 1
 #: the problem's data (problem/: the linear problems, read by derivation/rewrite.py, and the
 #: registry of problems)
@@ -62,9 +63,23 @@ def _options(p):
     p.add_argument("--shear-free", action="store_true",
                    help="the same as --scenario shear-free (g = 0: no shear terms anywhere)")
     clikit.add_scenario(p, problems.DEFAULT.name)
+    p.add_argument("--order", type=_order, default=1, metavar="N",
+                   help="the order of the expansion: 1 (the paper's O(eps^3/2) condition, the "
+                        "default) or 2 (the O(eps^5/2) condition: the corrected amplitude "
+                        "equation, files *_order2.*)")
     clikit.add_out_dir(p, default_text="generated/, the main job's")
     p.add_argument("--force", action="store_true", help="recompute even if cached outputs are current")
     return p
+
+
+def _order(text):
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--order takes a whole number, not {text!r}") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"--order takes a whole number >= 1, not {n}")
+    return n
 
 
 def _parser():
@@ -238,8 +253,21 @@ def _derive(problem, prog) -> dict:
     with prog.stage("amplitude equation (coefficients identified, structure checked)"):
         from . import amplitude
         res = amplitude.amplitude_equation(fundamental, problem, sc=sc)
+    if problem.order >= 2:
+        from . import next_order
+        with prog.stage("O(eps^3/2) solution, every harmonic (one boundary-value problem per "
+                        "component and monomial), checked"):
+            next_order.third_order(problem)
+        with prog.stage("O(eps^2) solution (vertical, by quadrature), checked"):
+            next_order.fourth_order(problem)
+        with prog.stage("O(eps^5/2) fundamental forcing and its secularity condition"):
+            next_order.fifth_order_condition(problem)
+        with prog.stage("the corrected amplitude equation (its form, the relations it needs)"):
+            nxt = next_order.next_order(problem)
+    else:
+        nxt = None
     # "shear" (the steady shear acts) is what the LaTeX document asks of the problem
-    return {"problem": problem, "shear": problem.steady_shear, "leading": leading,
+    return {"problem": problem, "next": nxt, "shear": problem.steady_shear, "leading": leading,
             "first_order_forcing": first_forcing, "first_order": first, "fundamental": fundamental, "operator": op, "adjoint": ap, "correspondence": corr,
             "secularity": sc, "amplitude": res}
 
@@ -257,6 +285,14 @@ def _documents(record, problem, key) -> dict:
     prov = _provenance()
     integ = integrands.integrands_document(res.numbers, problem=problem, drag="c", inputs_sha256=key,
                                            provenance=prov)
+    if record.get("next") is not None:
+        from . import latex_next, next_order
+        nxt = record["next"]
+        return {"integrands": next_order.integrands_document(res.numbers, nxt, problem,
+                                                             inputs_sha256=key, provenance=prov),
+                "amplitude": next_order.amplitude_document(nxt, problem, inputs_sha256=key,
+                                                           provenance=prov),
+                "tex": latex_next.document(record)}
     amp = amplitude.amplitude_document(res, inputs_sha256=key, provenance=prov)
     if any(f != problems.STEADY_SHEAR for f in problem.flows):
         # a flow other than the paper's: its forcing, kappa and the frame of the drive
@@ -271,8 +307,15 @@ def _derive_command(args):
         if scenario not in (problems.DEFAULT.name, "shear-free"):
             raise UsageError("--shear-free is --scenario shear-free; it takes no other --scenario")
         scenario = "shear-free"
-    problem = problems.get(scenario)
-    out = args.out_dir          # checked by the kit: outside generated/, its parent a folder
+    problem = problems.get(scenario).with_order(args.order)
+    out = args.out_dir
+    target = out if out is not None else artifacts.GENERATED
+    if not cached(target, inputs_key(problem), problem):
+        from . import scenarios      # SymPy: only when there is something to derive
+        try:                         # refused before anything is written
+            scenarios.check(problem)
+        except scenarios.NotDerivable as exc:
+            raise UsageError(str(exc)) from None          # checked by the kit: outside generated/, its parent a folder
     if out is not None:
         try:   # fail before seconds of algebra, not after
             out.mkdir(exist_ok=True)

@@ -34,12 +34,24 @@ from problem import problems
 from . import model, scenarios
 from .symbols import E, T, d_T, d_s, d_tau, delta, harmonics, s, tau, vadd, vscale
 
-__all__ = ["MAX_ORDER", "Equation", "Condition", "Order", "unknowns", "orders", "order",
+__all__ = ["MAX_ORDER", "max_power", "Equation", "Condition", "Order", "unknowns", "orders", "order",
            "forcing", "substitute", "check_operator_universal", "base_residuals"]
 
-#: highest power of delta collected (delta^3 = eps^(3/2), where secularity is imposed)
+#: highest power of delta collected at order 1 (delta^3 = eps^(3/2), where secularity is
+#: imposed); a problem of order m is expanded to delta^(2m+1) (:func:`max_power`)
 MAX_ORDER = 3
-_LABEL = {1: "1/2", 2: "1", 3: "3/2"}
+_LABEL = {1: "1/2", 2: "1", 3: "3/2", 4: "2", 5: "5/2", 6: "3", 7: "7/2"}
+
+
+def max_power(problem) -> int:
+    """The highest power of delta the expansion of ``problem`` collects: 2 order + 1 (the
+    secularity condition of its order).
+
+    >>> from problem.problems import get
+    >>> max_power(get("steady-shear")), max_power(get("steady-shear").with_order(2))
+    (3, 5)
+    """
+    return 2 * problem.order + 1
 _EQS = ("a", "b", "c", "d")
 _BCS = {"r0": 0, "t0": 0, "F1": 1, "M1": 1}
 
@@ -90,7 +102,8 @@ def _series(problem):
     """Expanded fields and the residual problem in delta (eq. wna expansions)."""
     scenarios.check(problem)
     base = scenarios.base_state(problem)
-    us = [unknowns(k) for k in range(1, MAX_ORDER + 1)]
+    top = max_power(problem)
+    us = [unknowns(k) for k in range(1, top + 1)]
 
     def ser(name, b):
         return vadd(b, *[vscale(delta**k, getattr(u, name)) for k, u in enumerate(us, 1)])
@@ -106,21 +119,21 @@ def _series(problem):
                          flow=scenarios.flow(problem), load=scenarios.load_density(problem))
 
 
-def _coeffs(x):
-    """{k: coefficient of delta^k} for k <= MAX_ORDER."""
+def _coeffs(x, top=MAX_ORDER):
+    """{k: coefficient of delta^k} for k <= top."""
     e = expand(x)
     out = {}
     for term in Add.make_args(e):
         cf, n = term.as_coeff_exponent(delta)
         n = int(n)
-        if n <= MAX_ORDER:
+        if n <= top:
             out[n] = out.get(n, S.Zero) + cf
     return out
 
 
 def _split(x, k):
     """Coefficient of delta^k of x split into (operator on u_k, forcing)."""
-    ck = _coeffs(x).get(k, S.Zero)
+    ck = _coeffs(x, max(k, MAX_ORDER)).get(k, S.Zero)
     funcs = set(_unknown_funcs(k))
     op, rest = [], []
     for term in Add.make_args(ck):
@@ -137,7 +150,7 @@ def _split_vec(v, k):
 def _orders(problem):
     prob = _series(problem)
     out = []
-    for k in range(1, MAX_ORDER + 1):
+    for k in range(1, max_power(problem) + 1):
         eqs = {name: Equation(*_split_vec(prob.equations[name], k)) for name in _EQS}
         con = Equation(*_split(prob.constraint, k))
         bcs = {name: Condition(pt, *_split_vec(prob.bcs[name], k)) for name, pt in _BCS.items()}
@@ -153,9 +166,9 @@ def orders(problem=problems.DEFAULT):
 
 
 def order(k, problem=problems.DEFAULT):
-    """The ``Order`` at delta^k (k = 1, 2, 3)."""
-    if k not in range(1, MAX_ORDER + 1):
-        raise ValueError(f"order k must be 1..{MAX_ORDER}, got {k!r}")
+    """The ``Order`` at delta^k (k = 1 .. 2 problem.order + 1)."""
+    if k not in range(1, max_power(problem) + 1):
+        raise ValueError(f"order k must be 1..{max_power(problem)}, got {k!r}")
     return _orders(problem)[k - 1]
 
 

@@ -58,13 +58,14 @@ def _point(arg) -> list:
     raise TreeConversionError(f"field evaluated at unsupported point {arg!r}")
 
 
-def _field_node(func_app, k: int, point) -> list:
+def _field_node(func_app, k: int, point, extra=None) -> list:
     name = func_app.func.__name__
-    if name not in FIELDS:
+    table = dict(FIELDS, **(extra or {}).get("fields", {}))
+    if name not in table:
         raise TreeConversionError(f"unknown field function {name}")
     if len(func_app.args) != 1:
         raise TreeConversionError(f"field {name} must have one argument")
-    return ["f", FIELDS[name], int(k), _point(point)]
+    return ["f", table[name], int(k), _point(point)]
 
 
 def _derivative_order(d: sp.Derivative):
@@ -81,7 +82,7 @@ def _derivative_order(d: sp.Derivative):
     return f, order
 
 
-def sympy_to_tree(expr) -> list:
+def sympy_to_tree(expr, extra=None) -> list:
     """Convert a SymPy expression to an integrand tree.
 
     >>> s, p = sp.symbols("s p", real=True)
@@ -90,6 +91,9 @@ def sympy_to_tree(expr) -> list:
     ['int', ['pow', ['f', 'varphi', 1, ['var', 'p']], 2], ['var', 'p'], ['num', '0'], ['var', 's']]
     >>> sympy_to_tree(sp.I * sp.Symbol("omega") / 2)
     ['mul', ['I'], ['num', '1/2'], ['sym', 'omega']]
+
+    ``extra``: {"fields": {function name: tree field name}, "symbols": {symbol name: tree}} for
+    the fields and symbols a document defines beyond the standard ones (the next order's).
     """
     e = sp.sympify(expr)
     if e.is_Rational:
@@ -97,6 +101,8 @@ def sympy_to_tree(expr) -> list:
     if e is sp.I:
         return ["I"]
     if isinstance(e, sp.Symbol):
+        if extra and e.name in extra.get("symbols", {}):
+            return extra["symbols"][e.name]
         if e.name in PARAMETERS:
             return ["sym", e.name]
         if e.name in VARIABLES:
@@ -105,18 +111,18 @@ def sympy_to_tree(expr) -> list:
     if isinstance(e, sp.Number):
         raise TreeConversionError(f"inexact number {e}: the derivation must stay exact")
     if isinstance(e, sp.Add):
-        return ["add"] + sorted((sympy_to_tree(a) for a in e.args), key=_key)
+        return ["add"] + sorted((sympy_to_tree(a, extra) for a in e.args), key=_key)
     if isinstance(e, sp.Mul):
         args = []
         for a in e.args:
             if a.is_Rational and a.q == 1 and a.p == 1:
                 continue
             if a is sp.I or (a.is_Rational):
-                args.append(sympy_to_tree(a))
+                args.append(sympy_to_tree(a, extra))
             elif isinstance(a, sp.Mul):
-                args.extend(sympy_to_tree(a)[1:])
+                args.extend(sympy_to_tree(a, extra)[1:])
             else:
-                args.append(sympy_to_tree(a))
+                args.append(sympy_to_tree(a, extra))
         # Leading number and I first for readability, the rest sorted.
         consts = sorted((a for a in args if a[0] in ("num", "I")), key=_key)
         rest = sorted((a for a in args if a[0] not in ("num", "I")), key=_key)
@@ -128,40 +134,41 @@ def sympy_to_tree(expr) -> list:
         n = int(ex)
         if n < 0 and any(v.name in VARIABLES for v in base.free_symbols):
             raise TreeConversionError(f"negative power of a non-constant {base}")
-        return ["pow", sympy_to_tree(base), n]
+        return ["pow", sympy_to_tree(base, extra), n]
     if isinstance(e, sp.core.function.AppliedUndef):
         (arg,) = e.args
-        return _field_node(e, 0, arg)
+        return _field_node(e, 0, arg, extra)
     if isinstance(e, sp.Derivative):
         f, k = _derivative_order(e)
-        return _field_node(f, k, f.args[0])
+        return _field_node(f, k, f.args[0], extra)
     if isinstance(e, sp.Subs):
         inner, (var,), (pt,) = e.args
         if isinstance(inner, sp.Derivative):
             f, k = _derivative_order(inner)
             if f.args[0] != var:
                 raise TreeConversionError(f"Subs of an unsupported form {e}")
-            return _field_node(f, k, pt)
-        return sympy_to_tree(inner.subs(var, pt))
+            return _field_node(f, k, pt, extra)
+        return sympy_to_tree(inner.subs(var, pt), extra)
     if isinstance(e, sp.Integral):
         body = e.function
         limits = list(e.limits)
         # Innermost limit first in SymPy; build from the inside out.
-        node = sympy_to_tree(body)
+        node = sympy_to_tree(body, extra)
         for lim in limits:
             if len(lim) != 3:
                 raise TreeConversionError(f"indefinite integral {e}")
             var, lo, hi = lim
-            node = ["int", node, ["var", var.name], sympy_to_tree(lo), sympy_to_tree(hi)]
+            node = ["int", node, ["var", var.name], sympy_to_tree(lo, extra),
+                    sympy_to_tree(hi, extra)]
         return node
     if isinstance(e, sp.conjugate):
-        return ["conj", sympy_to_tree(e.args[0])]
+        return ["conj", sympy_to_tree(e.args[0], extra)]
     if isinstance(e, sp.im):
         z = e.args[0]
-        return sympy_to_tree((z - sp.conjugate(z)) / (2 * sp.I))
+        return sympy_to_tree((z - sp.conjugate(z)) / (2 * sp.I), extra)
     if isinstance(e, sp.re):
         z = e.args[0]
-        return sympy_to_tree((z + sp.conjugate(z)) / 2)
+        return sympy_to_tree((z + sp.conjugate(z)) / 2, extra)
     raise TreeConversionError(f"no tree node for {type(e).__name__}: {e}")
 
 

@@ -56,7 +56,7 @@ z = sp.Symbol("z", real=True)
 #: flow g at eps^(1/2); a harmonic flow must first force the O(eps^3/2) problem)
 _ACTUATIONS = ("tip-follower-force", "distributed-follower-load")
 _DRAGS = ("resistive-force",)
-_ORDERS = (1,)
+_ORDERS = (1, 2)
 
 
 class NotDerivable(ValueError):
@@ -70,10 +70,12 @@ def check(problem) -> None:
     >>> from problem.problems import get
     >>> check(get("steady+oscillatory")) is None
     True
-    >>> check(get("steady-shear").with_order(2))
+    >>> check(get("steady-shear").with_order(2)) is None
+    True
+    >>> check(get("steady-shear").with_order(3))
     Traceback (most recent call last):
     ...
-    derivation.scenarios.NotDerivable: problem 'steady-shear': the derivation goes to order 1 (the O(eps^3/2) secularity condition), not 2
+    derivation.scenarios.NotDerivable: problem 'steady-shear': the derivation goes to order 2 (the O(eps^5/2) secularity condition), not 3
     """
     name = f"problem {problem.name!r}"
     if problem.actuation.kind not in _ACTUATIONS:
@@ -81,8 +83,14 @@ def check(problem) -> None:
     if problem.drag.kind not in _DRAGS:
         raise NotDerivable(f"{name}: no derivation for the drag law {problem.drag.kind!r}")
     if problem.order not in _ORDERS:
-        raise NotDerivable(f"{name}: the derivation goes to order 1 (the O(eps^3/2) secularity "
-                           f"condition), not {problem.order}")
+        raise NotDerivable(f"{name}: the derivation goes to order {max(_ORDERS)} (the "
+                           f"O(eps^{2 * max(_ORDERS) + 1}/2) secularity condition), not "
+                           f"{problem.order}")
+    if problem.order > 1 and (problem.actuation.kind != "tip-follower-force"
+                              or any(f.time != "steady" for f in problem.flows)):
+        raise NotDerivable(f"{name}: order {problem.order} is derived for the tip force and "
+                           "steady flows (its O(eps^3/2) solution is solved with constant "
+                           "coefficients, one fast harmonic at a time)")
     if len({f.reduced for f in problem.flows}) < len(problem.flows):
         raise NotDerivable(f"{name}: two flows share a reduced amplitude")
     harmonic = [f for f in problem.flows if f.time == "harmonic"]

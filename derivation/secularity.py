@@ -151,9 +151,11 @@ def typed_horizontal_system():
     return (r, t, F, M), eqs, bcs
 
 
-def expansion_horizontal_system(k=3, problem=problems.DEFAULT):
+def expansion_horizontal_system(k=3, problem=problems.DEFAULT, harmonic=1):
     """Operator parts of the order-k problem of :mod:`derivation.expansion` for horizontal fields
-    in the fundamental harmonic: u_k(s, tau, T) -> u(s) e^{i omega tau}, z components 0.
+    in the fundamental harmonic: u_k(s, tau, T) -> u(s) e^{i omega tau}, z components 0
+    (``harmonic`` n: u(s) e^{i n omega tau}, the operator the O(eps^3/2) solution needs at each
+    of its harmonics).
 
     This is the operator the secularity condition acts on (O(eps^3/2) by default; the expansion
     checks it is the same at every order) of ``problem`` (default: the paper's).
@@ -167,7 +169,7 @@ def expansion_horizontal_system(k=3, problem=problems.DEFAULT):
     for name in ("r", "t", "F", "M"):
         for i, u in enumerate(getattr(o.unknowns, name)):
             rep[u.func] = mine[name][i].func if i < 2 else None
-    phase = sp.exp(I * omega * tau)
+    phase = sp.exp(I * harmonic * omega * tau)
 
     def harmonic_part(e):
         e = sp.sympify(e).replace(
@@ -181,19 +183,22 @@ def expansion_horizontal_system(k=3, problem=problems.DEFAULT):
 
 
 @lru_cache(maxsize=None)
-def horizontal_operator(source: str = "expansion", problem=problems.DEFAULT) -> OperatorProblem:
+def horizontal_operator(source: str = "expansion", problem=problems.DEFAULT,
+                        harmonic: int = 1) -> OperatorProblem:
     """Eliminate t, F, M from the horizontal O(eps^1/2) system (module docstring).
 
     ``source="expansion"`` takes the operator from :mod:`derivation.expansion` (derived from the
     model; ``problem`` selects the expansion, by default the paper's: the flows change the
     forcing, not the operator); ``"typed"`` from the system written in this module's docstring.
+    ``harmonic`` n: the operator on u(s) e^{i n omega tau} (expansion only; the secularity
+    condition is that of n = 1).
 
     >>> op = horizontal_operator("typed")
     >>> op.coeffs
     {0: I*omega, 2: Fc, 4: 1}
     """
     if source == "expansion":
-        (r, t, F, M), ops, bc_ops = expansion_horizontal_system(problem=problem)
+        (r, t, F, M), ops, bc_ops = expansion_horizontal_system(problem=problem, harmonic=harmonic)
     elif source == "typed":
         (r, t, F, M), ops, bc_ops = typed_horizontal_system()
     else:

@@ -40,6 +40,7 @@ from .symbols import (E, W, Wc, chi, conj, cross, d_s, delta, ell, ex, ez, fd, g
                       reduce, s, vadd, vanishes, varphi, vscale, w_degree, zero)
 
 __all__ = ["DerivationError", "PARTS", "FUNDAMENTAL_PARTS", "leading", "first_order_forcing",
+           "vertical_solution",
            "first_order", "total", "split_parts", "check_order", "fundamental_forcing",
            "fundamental_parts", "third_order_forcing"]
 
@@ -235,32 +236,40 @@ def _solve_force_derivative(o, fields, forcing_b):
 def _first_order(problem):
     o = expansion.order(2, problem)
     fr = _first_order_forcing(problem)
-    sols = {}
-    for part, R in fr.items():
-        # verticality is a check: horizontal forcing must vanish
-        for label in ("R2", "R3", "R4"):
-            if not (vanishes(R[label][0]) and vanishes(R[label][1])):
-                raise DerivationError(f"O(eps) forcing {label} ({part}) is not vertical")
-        # t: the constraint's operator is e_z.t (checked below by substitution)
-        X = Symbol("_tz")
-        con = expansion.substitute(o.constraint.operator, {2: Fields(zero, (0, 0, X), zero, zero)})
-        tz = reduce(sp.solve(con - R["R5"], X)[0])
-        t = (S.Zero, S.Zero, tz)
-        # r from eq. (a) and r = 0 at s = 0
-        r = (S.Zero, S.Zero, _int_from(tz, 0, s))
-        # M from eq. (d): operator(M, t) = R4
-        Ms = [Symbol(f"_M{a}") for a in "xyz"]
-        resd = expansion.substitute(o.equations["d"].operator, {2: Fields(r, t, zero, tuple(Ms))})
-        msol = sp.solve([a - b for a, b in zip(resd, R["R4"])], Ms, dict=True)[0]
-        M = tuple(reduce(msol[m]) for m in Ms)
-        # F: vertical, dF_z/ds from the force balance, integrated from the tip (bcs 1 c)
-        Fp = _solve_force_derivative(o, Fields(r, t, zero, M), R["R2"])
-        tipF = tuple(R["tip"][i] - _tip_load(problem) * t[i].subs(s, 1) for i in range(3))
-        F = tuple(reduce(tipF[i] - _int_from(Fp[i], s, 1)) for i in range(3))
-        if not (vanishes(F[0]) and vanishes(F[1])):
-            raise DerivationError(f"O(eps) force ({part}) is not vertical")
-        sols[part] = Fields(r, t, F, M)
-    return sols
+    return {part: vertical_solution(o, R, problem, f"O(eps) ({part})") for part, R in fr.items()}
+
+
+@for_problem
+def vertical_solution(o, R, problem=problems.DEFAULT, label=""):
+    """The vertical solution of an even order ``o`` (an ``expansion.Order``) with forcing ``R``
+    {"R2", "R3", "R4": vectors, "R5": scalar, "tip": vector}: t_z from the constraint, r by
+    integrating from s = 0, M from the constitutive relation, F_z by integrating the force balance
+    from the tip.  The horizontal forcing and force must vanish (a check; the moment balance and
+    the boundary conditions are checked by the caller's ``check_order``)."""
+    k = o.k
+    # verticality is a check: horizontal forcing must vanish
+    for key in ("R2", "R3", "R4"):
+        if not (vanishes(R[key][0]) and vanishes(R[key][1])):
+            raise DerivationError(f"{label} forcing {key} is not vertical")
+    # t: the constraint's operator is e_z.t (checked below by substitution)
+    X = Symbol("_tz")
+    con = expansion.substitute(o.constraint.operator, {k: Fields(zero, (0, 0, X), zero, zero)})
+    tz = reduce(sp.solve(con - R["R5"], X)[0])
+    t = (S.Zero, S.Zero, tz)
+    # r from eq. (a) and r = 0 at s = 0
+    r = (S.Zero, S.Zero, _int_from(tz, 0, s))
+    # M from eq. (d): operator(M, t) = R4
+    Ms = [Symbol(f"_M{a}") for a in "xyz"]
+    resd = expansion.substitute(o.equations["d"].operator, {k: Fields(r, t, zero, tuple(Ms))})
+    msol = sp.solve([a - b for a, b in zip(resd, R["R4"])], Ms, dict=True)[0]
+    M = tuple(reduce(msol[m]) for m in Ms)
+    # F: vertical, dF_z/ds from the force balance, integrated from the tip (bcs 1 c)
+    Fp = _solve_force_derivative(o, Fields(r, t, zero, M), R["R2"])
+    tipF = tuple(R["tip"][i] - _tip_load(problem) * t[i].subs(s, 1) for i in range(3))
+    F = tuple(reduce(tipF[i] - _int_from(Fp[i], s, 1)) for i in range(3))
+    if not (vanishes(F[0]) and vanishes(F[1])):
+        raise DerivationError(f"{label} force is not vertical")
+    return Fields(r, t, F, M)
 
 
 @for_problem

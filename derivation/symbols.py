@@ -35,6 +35,7 @@ __all__ = [
     "W_x", "W_y", "Wc_x", "Wc_y", "dW_x", "dW_y", "dWc_x", "dWc_y",
     "W", "Wc", "dW", "dWc",
     "varphi", "varphic", "ell", "adjoint", "adjointc", "FIELDS", "register_conjugate_pair",
+    "register_conjugate_symbols",
     "ex", "ey", "ez", "zero", "dot", "cross", "vadd", "vsub", "vscale", "vexpand", "vmap",
     "is_zero_vector", "conj", "harmonic", "harmonics", "d_tau", "d_T", "d_s", "fd", "reduce",
     "integrate", "vanishes", "w_degree",
@@ -70,6 +71,15 @@ FIELDS = {varphi, varphic, ell, adjoint, adjointc}
 _SYMBOL_CONJ = {I: -I, E: 1 / E, W_x: Wc_x, W_y: Wc_y, Wc_x: W_x, Wc_y: W_y,
                 dW_x: dWc_x, dW_y: dWc_y, dWc_x: dW_x, dWc_y: dW_y}
 _FUNC_CONJ = {varphi: varphic, varphic: varphi, ell: ell, adjoint: adjointc, adjointc: adjoint}
+
+
+
+
+def register_conjugate_symbols(a, ac):
+    """Make ``conj`` swap the scalar symbols ``a`` and ``ac`` (a complex coefficient and its
+    conjugate, e.g. the order-1 coefficients inside the next order's forcing).  Idempotent."""
+    _SYMBOL_CONJ[a] = ac
+    _SYMBOL_CONJ[ac] = a
 
 
 # --- vectors ---------------------------------------------------------------------------------

@@ -153,14 +153,45 @@ class Problem:
 
         >>> get("shear-free").file_name("integrands", "json")
         'integrands_shear_free.json'
+        >>> get("steady-shear").with_order(2).file_name("integrands", "json")
+        'integrands_order2.json'
         """
-        return f"{stem}{self.slug}.{ext}"
+        order = "" if self.order == 1 else f"_order{self.order}"
+        return f"{stem}{self.slug}{order}.{ext}"
 
     def with_order(self, order: int) -> "Problem":
-        """The same problem expanded to another order (``order`` >= 1)."""
+        """The same problem expanded to another order (``order`` >= 1): at order 2 its amplitude
+        equation gains the coefficients :data:`ORDER2_COEFFICIENTS` (after its own), and its
+        kernels and files carry the order (``full_order2``, ``integrands_order2.json``).
+
+        >>> p = get("steady-shear").with_order(2)
+        >>> p.complex_parameters[5:8], sorted(p.kernels)
+        (('gamma2', 'eta_par', 'eta_perp'), ['full_order2', 'planar_order2'])
+        """
         if int(order) != order or order < 1:
             raise ValueError(f"order must be a whole number >= 1, not {order!r}")
-        return replace(self, order=int(order))
+        order = int(order)
+        if order == self.order:
+            return self
+        base = replace(self, order=1) if self.order != 1 else self
+        params = tuple(p for p in base.complex_parameters if p not in ORDER2_COEFFICIENTS)
+        base = replace(base, complex_parameters=params,
+                       kernels={k.rsplit("_order", 1)[0]: v for k, v in base.kernels.items()})
+        if order == 1:
+            return base
+        return replace(base, order=order,
+                       complex_parameters=params + (ORDER2_COEFFICIENTS if order >= 2 else ()),
+                       kernels={f"{k}_order{order}": v for k, v in base.kernels.items()})
+
+
+#: the coefficients the amplitude equation gains at order 2 (the O(eps^5/2) condition), in the
+#: kernels' order: gamma2 dF^2, eta dF G^2 and zeta G^4 along e_x e_x (par) and e_y e_y (perp);
+#: dF (alpha2 A*(A.A) + beta2 A |A|^2); G^2 times the three cubic monomials of each component
+#: (mu_par_1 A_x|A_x|^2 + mu_par_2 A_x|A_y|^2 + mu_par_3 A_x* A_y^2 along e_x, mu_perp_k the
+#: same with x <-> y along e_y); rho1 A|A|^4 + rho2 A*(A.A)|A|^2 + rho3 A (A.A)(A*.A*)
+ORDER2_COEFFICIENTS = ("gamma2", "eta_par", "eta_perp", "zeta_par", "zeta_perp", "alpha2",
+                       "beta2", "mu_par_1", "mu_par_2", "mu_par_3", "mu_perp_1", "mu_perp_2",
+                       "mu_perp_3", "rho1", "rho2", "rho3")
 
 
 class UnknownProblem(ValueError):

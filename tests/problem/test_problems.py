@@ -142,7 +142,8 @@ def test_a_problem_the_derivation_has_no_code_for_is_refused_before_anything_is_
     paper = problems.DEFAULT
     osc = problems.OSCILLATORY_SHEAR
     two = dataclasses.replace(osc, name="second", parameter="Go2", reduced="h2", detuning="det2")
-    for q in (paper.with_order(2), dataclasses.replace(paper, actuation=problems.Actuation(kind="distributed")),
+    for q in (paper.with_order(3), dataclasses.replace(paper, actuation=problems.Actuation(kind="distributed")),
+              problems.get("distributed-load").with_order(2),
               dataclasses.replace(paper, flows=(osc, two)),
               dataclasses.replace(paper, flows=(dataclasses.replace(osc, eps_power=Fraction(1, 2)),))):
         with pytest.raises(scenarios.NotDerivable):
