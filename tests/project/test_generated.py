@@ -55,10 +55,20 @@ def regenerated(derived):
     _run("numerics", "coefficients", "--scenario", scn, "--digits", str(osc["inputs"]["digits"]),
          *(["--prove"] if "proof" in osc["provenance"] else []),
          "--integrands", str(out / "integrands_oscillatory_shear.json"), "--out-dir", str(out))
-    for problem in ("shear-free", "oscillatory-shear"):     # each problem's kernels, its file
+    # the distributed load's (derive, coefficients on its series fields, kernels)
+    scn = "distributed-load"
+    _run("derivation", "derive", "--scenario", scn, "--out-dir", str(out), "--force")
+    dist = json.loads((GENERATED / "coefficients_distributed_load.json").read_text())
+    _run("numerics", "coefficients", "--scenario", scn, "--digits", str(dist["inputs"]["digits"]),
+         *(["--prove"] if "proof" in dist["provenance"] else []),
+         "--integrands", str(out / "integrands_distributed_load.json"), "--out-dir", str(out))
+    for problem in ("shear-free", "oscillatory-shear", "distributed-load"):
+        # each problem's kernels, from its file
         _run("codegen", "emit", "--scenario", problem, "--equation",
              str(out / problems.get(problem).file_name("amplitude_equation", "json")),
              "--out-dir", str(out))
+    # the next order of the paper's problem (derivation/next_order.py)
+    _run("derivation", "derive", "--order", "2", "--out-dir", str(out), "--force")
     return out
 
 
