@@ -51,6 +51,10 @@ CONJUGATE_SYMBOLS = tuple(sp.Symbol(f"{a.name}c") for a in COEFFICIENT_SYMBOLS)
 for _a, _ac in zip(COEFFICIENT_SYMBOLS, CONJUGATE_SYMBOLS):
     register_conjugate_symbols(_a, _ac)
 
+#: the names of the order-2 coefficients (problem/problems.py)
+ORDER2_NAMES = ("gamma2", "eta_par", "eta_perp", "zeta_par", "zeta_perp", "alpha2", "beta2",
+                "mu_par_1", "mu_par_2", "mu_par_3", "mu_perp_1", "mu_perp_2", "mu_perp_3",
+                "rho1", "rho2", "rho3")
 #: dW/dT at O(eps): the Phi_2 of dW/dT = Phi_1 + eps Phi_2 (its conjugates dW2c)
 dW2 = (sp.Symbol("dW2_x"), sp.Symbol("dW2_y"))
 dW2c = (sp.Symbol("dW2c_x"), sp.Symbol("dW2c_y"))
@@ -110,8 +114,9 @@ def _rule(f, coeffs, source):
 class _Registry:
     """The fields of one problem's O(eps^3/2) solution, shared across harmonics and monomials."""
 
-    def __init__(self, problem):
+    def __init__(self, problem, prefix="u3"):
         self.problem = problem
+        self.prefix = prefix
         self.fields = []
         self.by_key = {}
 
@@ -123,7 +128,7 @@ class _Registry:
         if hit is not None:
             return hit
         i = len(self.fields)
-        name = f"u3_{i}"
+        name = f"{self.prefix}_{i}"
         f, fc = sp.Function(name), sp.Function(f"{name}c")
         coeffs_t = tuple(sorted(coeffs.items()))
         ccoeffs = tuple((k, conj(a)) for k, a in coeffs_t)
@@ -188,32 +193,114 @@ def _substitute_forcing(expr, op, forcing, j=None):
 # ---------------------------------------------------------------------------------------------
 # O(eps^3/2): every harmonic
 # ---------------------------------------------------------------------------------------------
-def _with_slow_flow(frc, flow):
+def _substituted(frc, rep):
     out = {}
     for k, v in frc.items():
         if isinstance(v, tuple):
-            out[k] = tuple(sp.expand(sp.sympify(x).xreplace(flow)) for x in v)
+            out[k] = tuple(sp.expand(sp.sympify(x).xreplace(rep)) for x in v)
         else:
-            out[k] = sp.expand(sp.sympify(v).xreplace(flow))
+            out[k] = sp.expand(sp.sympify(v).xreplace(rep))
     return out
 
 
+def _top_symbols(m):
+    """dW_m/dT's symbols at the top order m: (x, y) and their conjugates (dW2 at m = 2)."""
+    if m == 2:
+        return dW2, dW2c
+    a = (sp.Symbol(f"dW{m}_x"), sp.Symbol(f"dW{m}_y"))
+    ac = (sp.Symbol(f"dW{m}c_x"), sp.Symbol(f"dW{m}c_y"))
+    for x, xc in zip(a, ac):
+        register_conjugate_symbols(x, xc)
+    return a, ac
+
+
+def flows(problem) -> dict:
+    """{i: {dW_x, dW_y, dWc_x, dWc_y: Phi_i}} for i = 1 .. order: Phi_1 the order-1 equation,
+    Phi_2 .. Phi_(m-1) the corrected equations found below (their coefficients as symbols),
+    Phi_m (m = problem.order) the unknown of the top condition (symbols dW_m)."""
+    m = problem.order
+    out = {1: slow_flow(problem)}
+    for i in range(2, m):
+        if i != 2:
+            raise NotImplementedError(f"the slow flow Phi_{i} has no model equation yet")
+        phi = model_equation(problem.steady_shear)
+        for name in ORDER2_NAMES:
+            register_conjugate_symbols(sp.Symbol(name), sp.Symbol(name + "c"))
+        out[i] = {dW_x: phi[0], dW_y: phi[1], dWc_x: conj(phi[0]), dWc_y: conj(phi[1])}
+    (ax, ay), (acx, acy) = _top_symbols(m)
+    out[m] = {dW_x: ax, dW_y: ay, dWc_x: acx, dWc_y: acy}
+    return out
+
+
+_NO_DW = {dW_x: S.Zero, dW_y: S.Zero, dWc_x: S.Zero, dWc_y: S.Zero}
+
+
+def total_forcing(k, lower, problem, harmonic=None):
+    """The O(delta^k) forcing with dW/dT = Phi_1 + eps Phi_2 + ... put in: d/dT of u_j with Phi_i
+    lands at delta^(j + 2i), so the forcing is that of the expansion at k with Phi_1, plus, for
+    each i >= 2, the d/dT part of the expansion's forcing at k - 2 (i - 1) with Phi_i (the part
+    linear in dW: the forcing less its value at dW = 0)."""
+    fl = flows(problem)
+    out = _substituted(expansion.forcing(k, lower, problem, harmonic=harmonic), fl[1])
+    for i in range(2, problem.order + 1):
+        kk = k - 2 * (i - 1)
+        if kk < 3:
+            continue
+        base = expansion.forcing(kk, {j: v for j, v in lower.items() if j < kk}, problem,
+                                 harmonic=harmonic)
+        with_i, without = _substituted(base, fl[i]), _substituted(base, _NO_DW)
+        for key, v in out.items():
+            if isinstance(v, tuple):
+                out[key] = tuple(sp.expand(a + b - c) for a, b, c in zip(v, with_i[key], without[key]))
+            else:
+                out[key] = sp.expand(v + with_i[key] - without[key])
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# the loop over orders: horizontal (odd k) and vertical (even k) solutions
+# ---------------------------------------------------------------------------------------------
 @for_problem
 @lru_cache(maxsize=None)
-def _third(problem):
-    lower = {1: solutions.total(solutions.leading(problem)),
-             2: solutions.total(solutions.first_order(problem))}
-    flow = slow_flow(problem)
-    reg = _Registry(problem)
-    harmonics = {}
-    for n in (0, 1, 2, 3):
-        frc = _with_slow_flow(expansion.forcing(3, lower, problem, harmonic=n), flow)
+def solution(k, problem):
+    """(fields, u_k): the O(delta^k) solution of ``problem`` at every harmonic, checked against
+    its problem, with the boundary-value fields it introduces (none for an even k).  k = 1, 2
+    are the order-1 derivation's (``derivation.solutions``)."""
+    if k == 1:
+        return [], solutions.total(solutions.leading(problem))
+    if k == 2:
+        return [], solutions.total(solutions.first_order(problem))
+    if k >= 2 * problem.order + 1:
+        raise ValueError(f"delta^{k} is the top order of problem {problem.name!r}: its condition, "
+                         "not a solution")
+    lower = {j: solution(j, problem)[1] for j in range(1, k)}
+    if k % 2 == 0:
+        return [], _vertical(k, lower, problem)
+    return _horizontal(k, lower, problem)
+
+
+def _vertical(k, lower, problem):
+    frc = total_forcing(k, lower, problem)
+    for key in ("a", "r0", "t0", "M1"):
+        if any(not vanishes(x) for x in frc[key]):
+            raise solutions.DerivationError(f"O(delta^{k}): forcing in ({key})")
+    R = {"R2": frc["b"], "R3": frc["c"], "R4": frc["d"], "R5": frc["constraint"], "tip": frc["F1"]}
+    sol = solutions.vertical_solution(expansion.order(k, problem), R, problem, f"O(delta^{k})")
+    solutions.check_order(k, sol, None, problem, label=f"(O(delta^{k}))", forcing=frc)
+    return sol
+
+
+def _horizontal(k, lower, problem):
+    reg = _Registry(problem, prefix=f"u{k}")
+    parts = []
+    for n in range(0, k + 1):
+        frc = total_forcing(k, lower, problem, harmonic=n)
         for key in ("a", "r0", "t0", "M1"):
             if any(not vanishes(x) for x in frc[key]):
-                raise solutions.DerivationError(f"O(eps^3/2) harmonic {n}: forcing in ({key})")
-        if not vanishes(frc["constraint"]) or any(not vanishes(frc[k][2])
-                                                  for k in ("b", "c", "d", "F1")):
-            raise solutions.DerivationError(f"O(eps^3/2) harmonic {n}: vertical forcing")
+                raise solutions.DerivationError(f"O(delta^{k}) harmonic {n}: forcing in ({key})")
+        if not vanishes(frc["constraint"]) or any(not vanishes(frc[q][2])
+                                                  for q in ("b", "c", "d", "F1")):
+            raise solutions.DerivationError(f"O(delta^{k}) harmonic {n}: vertical forcing")
         op = secularity.horizontal_operator("expansion", problem, n)
         forcing = {"f1": (S.Zero, S.Zero), "f2": frc["b"][:2], "f3": frc["c"][:2],
                    "f4": frc["d"][:2], "h": frc["F1"][:2]}
@@ -222,9 +309,11 @@ def _third(problem):
             for i, x in enumerate(vec):
                 for mono, c in _monomials(x).items():
                     monos.setdefault(mono, {nm: [S.Zero, S.Zero] for nm in forcing})[name][i] = c
+        if not monos:
+            continue
         r = [S.Zero, S.Zero]
         for mono, fm in monos.items():
-            fm = {k: tuple(v) for k, v in fm.items()}
+            fm = {q: tuple(v) for q, v in fm.items()}
             for j in range(2):
                 rhs = reduce(_substitute_forcing(op.rhs[j], op, fm, j))
                 bcs = {}
@@ -237,8 +326,15 @@ def _third(problem):
                     continue
                 _, f = reg.field(n, op.coeffs, rhs, bcs)
                 r[j] += mono * f(s)
-        harmonics[n] = (tuple(r), op, forcing)
-    return reg, harmonics, lower, flow
+        fl = _harmonic_fields(r, op, forcing)
+        fl = Fields(*[tuple(x * E**n for x in getattr(fl, q)) for q in ("r", "t", "F", "M")])
+        parts.append(fl)
+        if n > 0:
+            parts.append(Fields(*[conj(getattr(fl, q)) for q in ("r", "t", "F", "M")]))
+    sol = solutions.total(dict(enumerate(parts)))
+    solutions.check_order(k, sol, None, problem, label="(every harmonic)",
+                          forcing=total_forcing(k, lower, problem))
+    return list(reg.fields), sol
 
 
 def _harmonic_fields(r, op, forcing):
@@ -253,124 +349,66 @@ def _harmonic_fields(r, op, forcing):
     return Fields((r[0], r[1], S.Zero), vec("t"), vec("F"), vec("M"))
 
 
-@for_problem
-@lru_cache(maxsize=None)
-def _third_solution(problem):
-    reg, harmonics, lower, flow = _third(problem)
-    parts = []
-    for n, (r, op, forcing) in harmonics.items():
-        fl = _harmonic_fields(r, op, forcing)
-        fl = Fields(*[tuple(x * E**n for x in getattr(fl, k)) for k in ("r", "t", "F", "M")])
-        parts.append(fl)
-        if n > 0:
-            parts.append(Fields(*[conj(getattr(fl, k)) for k in ("r", "t", "F", "M")]))
-    return solutions.total(dict(enumerate(parts)))
-
-
-@for_problem
-@lru_cache(maxsize=None)
-def _checked_third(problem):
-    reg, harmonics, lower, flow = _third(problem)
-    sol = _third_solution(problem)
-    frc = _with_slow_flow(expansion.forcing(3, lower, problem), flow)
-    solutions.check_order(3, sol, None, problem, label="(every harmonic)", forcing=frc)
-    return True
-
-
-def third_order(problem, check=True):
-    """(fields, u_3): the list of :class:`Field` of the O(eps^3/2) solution and the solution
-    itself (E-form ``Fields``, every harmonic and its conjugate), checked against the
-    O(eps^3/2) problem with dW/dT = Phi_1 unless ``check`` is False."""
-    reg = _third(problem)[0]
-    sol = _third_solution(problem)
-    if check:
-        _checked_third(problem)
-    return list(reg.fields), sol
-
-
-# ---------------------------------------------------------------------------------------------
-# O(eps^2): vertical, by quadrature
-# ---------------------------------------------------------------------------------------------
-def _lower(problem, upto):
-    out = {1: solutions.total(solutions.leading(problem)),
-           2: solutions.total(solutions.first_order(problem))}
-    if upto >= 3:
-        out[3] = third_order(problem)[1]
-    if upto >= 4:
-        out[4] = fourth_order(problem)
-    return out
-
-
-@for_problem
-@lru_cache(maxsize=None)
-def _fourth(problem):
-    lower = _lower(problem, 3)
-    frc = _with_slow_flow(expansion.forcing(4, lower, problem), slow_flow(problem))
-    for key in ("a", "r0", "t0", "M1"):
-        if any(not vanishes(x) for x in frc[key]):
-            raise solutions.DerivationError(f"O(eps^2): forcing in ({key})")
-    R = {"R2": frc["b"], "R3": frc["c"], "R4": frc["d"], "R5": frc["constraint"], "tip": frc["F1"]}
-    sol = solutions.vertical_solution(expansion.order(4, problem), R, problem, "O(eps^2)")
-    solutions.check_order(4, sol, None, problem, label="(O(eps^2))", forcing=frc)
-    return sol
+def third_order(problem):
+    """(fields, u_3): the O(eps^3/2) solution at every harmonic and its :class:`Field` list."""
+    return solution(3, problem)
 
 
 def fourth_order(problem):
     """The O(eps^2) solution (vertical, every harmonic; E-form ``Fields``), checked."""
-    return _fourth(problem)
+    return solution(4, problem)[1]
 
 
 # ---------------------------------------------------------------------------------------------
-# O(eps^5/2): the fundamental harmonic and its secularity condition
+# the top order: the fundamental harmonic and its secularity condition
 # ---------------------------------------------------------------------------------------------
-#: the generators of the O(eps^5/2) condition: the amplitude, chi, g and Phi_2 (dW2)
-CONDITION_GENERATORS = GENERATORS + dW2
+def condition_generators(problem):
+    """The generators of the top condition: the amplitude, chi, g and Phi_m's symbols."""
+    return GENERATORS + _top_symbols(problem.order)[0]
 
 
 @for_problem
 @lru_cache(maxsize=None)
-def _fifth_forcing(problem):
-    lower = _lower(problem, 4)
-    frc = _with_slow_flow(expansion.forcing(5, lower, problem, harmonic=1), slow_flow(problem))
+def top_forcing(problem):
+    """The E^1 coefficients f2, f3, f4, h of the O(delta^(2m+1)) forcing (m = problem.order),
+    with dW/dT = Phi_1 + ... + eps^(m-1) Phi_m (Phi_m as symbols), horizontal (checked)."""
+    k = 2 * problem.order + 1
+    lower = {j: solution(j, problem)[1] for j in range(1, k)}
+    frc = total_forcing(k, lower, problem, harmonic=1)
     for key in ("a", "r0", "t0", "M1"):
         if any(not vanishes(x) for x in frc[key]):
-            raise solutions.DerivationError(f"O(eps^5/2) fundamental forcing in ({key})")
-    if not vanishes(frc["constraint"]) or any(not vanishes(frc[k][2]) for k in ("b", "c", "d", "F1")):
-        raise solutions.DerivationError("O(eps^5/2) fundamental forcing is not horizontal")
-    # Phi_2 of dW/dT acting on the O(eps^1/2) whirling: the dW part of the O(eps^3/2) forcing
-    dw = solutions.fundamental_parts(problem)
-    rep = {dW_x: dW2[0], dW_y: dW2[1]}
-    out = {}
-    for name, key in (("f2", "b"), ("f3", "c"), ("f4", "d"), ("h", "F1")):
-        extra = tuple(sp.sympify(x).xreplace(rep) for x in dw[name]["dW"])
-        out[name] = (frc[key][0] + extra[0], frc[key][1] + extra[1], S.Zero)
-    return out
+            raise solutions.DerivationError(f"O(delta^{k}) fundamental forcing in ({key})")
+    if not vanishes(frc["constraint"]) or any(not vanishes(frc[q][2]) for q in ("b", "c", "d", "F1")):
+        raise solutions.DerivationError(f"O(delta^{k}) fundamental forcing is not horizontal")
+    return {name: (frc[key][0], frc[key][1], S.Zero)
+            for name, key in (("f2", "b"), ("f3", "c"), ("f4", "d"), ("h", "F1"))}
 
 
 def fifth_order_forcing(problem):
-    """The E^1 coefficients f2, f3, f4, h of the O(eps^5/2) forcing with dW/dT = Phi_1 + eps
-    Phi_2 (Phi_2 as the symbols dW2), horizontal (checked)."""
-    return dict(_fifth_forcing(problem))
+    """:func:`top_forcing` of an order-2 problem: the O(eps^5/2) fundamental forcing."""
+    return dict(top_forcing(problem))
 
 
 @for_problem
 @lru_cache(maxsize=None)
-def _condition(problem):
+def condition(problem):
+    """The top secularity condition per component: {monomial: Quadrature} (monomials in W, W*,
+    chi, g and Phi_m's symbols, which carry -Lambda)."""
     op = secularity.horizontal_operator("expansion", problem)
     sc = secularity.secularity_condition(secularity.solvability(secularity.adjoint_problem(op)))
+    gens = condition_generators(problem)
     out = []
-    for integrand, boundary in sc.apply(fifth_order_forcing(problem)):
-        mi = amplitude.monomials(integrand, CONDITION_GENERATORS)
-        mb = amplitude.monomials(boundary, CONDITION_GENERATORS)
+    for integrand, boundary in sc.apply(top_forcing(problem)):
+        mi = amplitude.monomials(integrand, gens)
+        mb = amplitude.monomials(boundary, gens)
         out.append({m: amplitude.Quadrature(sp.expand(mi.get(m, 0)), sp.expand(mb.get(m, 0)))
                     for m in sorted(set(mi) | set(mb), key=sp.default_sort_key)})
     return tuple(out)
 
 
 def fifth_order_condition(problem):
-    """The O(eps^5/2) secularity condition per component: {monomial: Quadrature} (monomials in
-    W, W*, chi, g and dW2; the dW2 ones carry -Lambda)."""
-    return _condition(problem)
+    """:func:`condition` of an order-2 problem (the O(eps^5/2) one)."""
+    return condition(problem)
 
 
 # ---------------------------------------------------------------------------------------------
