@@ -112,12 +112,11 @@ def _jobs(args):
                                   f"{_sources.owner(k)[0].name!r}, not to --scenario "
                                   + " ".join(sorted(names)))
     elif asked:
-        problems = [_problems.get(n) for n in dict.fromkeys(_sources.owner(k)[0].name
-                                                             for k in asked)]
+        problems = list(dict.fromkeys(_sources.owner(k)[0] for k in asked))
     elif args.equation is not None:
         problems = [_problems.DEFAULT]
     else:
-        problems = [p for p in map(_problems.get, _problems.names()) if p.kernels]
+        problems = [p for p in _sources.problems() if p.kernels]
         found = [p for p in problems if _sources.default_equation(p).is_file()]
         if not found:   # not one equation: the derivation has not run
             try:

@@ -29,15 +29,38 @@ class UnknownKernel(ValueError):
     """No registered problem has a kernel of that name (the message lists the known ones)."""
 
 
+#: the registered problems expanded past the paper's order, and to which orders: each such
+#: order's problem (``Problem.with_order``) owns kernels of its own (``full_order2``, ...),
+#: emitted from its own equation file (generated/amplitude_equation_order2.json)
+HIGHER_ORDERS = {"steady-shear": (2,)}
+
+
+def problems() -> tuple:
+    """Every problem that owns kernels: each registered problem, then its higher orders
+    (:data:`HIGHER_ORDERS`), in registration order.
+
+    >>> [(p.name, p.order) for p in problems()][:2]
+    [('steady-shear', 1), ('steady-shear', 2)]
+    """
+    out = []
+    for name in _problems.names():
+        problem = _problems.get(name)
+        out.append(problem)
+        out += [problem.with_order(n) for n in HIGHER_ORDERS.get(name, ())]
+    return tuple(out)
+
+
 def kernels() -> dict:
-    """{kernel name: (problem, restriction)} over every registered problem, in registration order.
+    """{kernel name: (problem, restriction)} over every problem of :func:`problems`, in
+    registration order.
 
     >>> {k: (p.name, r) for k, (p, r) in kernels().items()}["planar"]
     ('steady-shear', 'A_y = 0')
+    >>> kernels()["planar_order2"][0].order
+    2
     """
     out = {}
-    for name in _problems.names():
-        problem = _problems.get(name)
+    for problem in problems():
         for kernel, restriction in problem.kernels.items():
             if kernel in out:
                 raise ValueError(f"kernel {kernel!r} is declared by {out[kernel][0].name!r} "
@@ -53,7 +76,7 @@ def kernel_names() -> tuple:
     """Every registered kernel's name (``--kernel`` choices).
 
     >>> kernel_names()
-    ('full', 'planar', 'shear_free', 'forced')
+    ('full', 'planar', 'full_order2', 'planar_order2', 'shear_free', 'forced', 'distributed_load', 'distributed_load_planar')
     """
     return tuple(kernels())
 

@@ -294,11 +294,13 @@ def test_default_emit_covers_every_problem_whose_equation_exists(tmp_path, monke
     assert captured.out.splitlines() == [f"wrote {gen / 'kernel_shear_free.c'}"]
     # every other problem with kernels is named as not emitted (none silently left out)
     notes = captured.err.splitlines()
-    with_kernels = [p for p in problems.names() if problems.get(p).kernels]
+    with_kernels = [p for p in sources.problems() if p.kernels]
     assert len(notes) == len(with_kernels) - 1 and all(n.startswith("codegen: note: ")
                                                        for n in notes)
     for p in with_kernels:
-        assert (p == "shear-free") != any(f"problem {p!r}" in n for n in notes)
+        assert (p.name == "shear-free") != any(
+            f"no {sources.default_equation(p).name} in" in n and f"problem {p.name!r}" in n
+            for n in notes)
     assert sorted(q.name for q in gen.iterdir()) == [src.name, "kernel_shear_free.c"]
     # the missing problem's own file, asked for: its derivation is named
     assert main(["emit", "--scenario", "oscillatory-shear"]) == 2
