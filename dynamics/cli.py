@@ -1,7 +1,9 @@
 """Command line: ``python -m dynamics {thresholds,states,run,figures}``.
 
 * ``thresholds [--G 1] [--json]``: dF_par, dF_perp, dF_W (eqs. thresholds, threshold W) with the
-  digits the coefficients support (interval propagation of their verified digits);
+  digits the coefficients support (interval propagation of their verified digits); ``--order 2``
+  (thresholds and states): the corrected amplitude equation to O(eps^5/2) (``dynamics.order2``:
+  the thresholds' G^4 terms, its relative equilibria and their tip orbits; "order": 2 recorded);
 * ``states --dF X [--G 1] [--json]``: every quasi-steady state there (amplitude vector, nu,
   growth rates, stability, tip ellipse); ``states --scenario oscillatory-shear --dF X [--Go 1]
   [--detuning 0] [--run T] [--json]``: the states locked to an oscillatory shear, in the frame of
@@ -121,11 +123,13 @@ def _parser():
     t = command("thresholds", "Hopf and secondary thresholds with verified digits")
     common(t, dF=False)
     clikit.add_scenario(t, "steady-shear", LAB_SCENARIOS)
+    _order_option(t)
     s = command("states", "quasi-steady states and their stability at (dF, G), or at (dF, Go, "
                           "detuning) for --scenario oscillatory-shear")
     common(s)
     s.set_defaults(G=None)          # steady shear: 1 when not given; refused for other problems
     clikit.add_scenario(s, "steady-shear", STATE_SCENARIOS)
+    _order_option(s)
     s.add_argument("--Go", default=None, type=_real("Go", 0.0),
                    help="oscillatory-shear: amplitude G_o >= 0 of the oscillatory shear (default 1)")
     s.add_argument("--detuning", default=None, type=_real("detuning"),
@@ -144,6 +148,68 @@ def _parser():
     clikit.add_out_dir(command("figures", "write the paper's figures (PNG and PDF)"),
                        default_text="figures/")
     return p
+
+
+def _order_option(s):
+    s.add_argument("--order", type=int, choices=(1, 2), default=1,
+                   help="order of the amplitude equation: 1 the paper's (default), 2 the "
+                        "corrected equation to O(eps^5/2) (steady shear only; reads "
+                        "generated/coefficients_order2.json or --coefficients FILE)")
+
+
+def _order2(args):
+    """The order-2 coefficients asked for and their description (steady shear only)."""
+    from . import order2
+    if args.scenario != "steady-shear":
+        raise UsageError(f"--order 2 is derived for steady-shear only, not {args.scenario}")
+    if args.drag is not None:
+        raise UsageError("--order 2 reads its own coefficients file; --drag is order 1's")
+    try:
+        o = order2.load(args.coefficients)
+    except (OSError, ValueError, KeyError) as exc:
+        raise UsageError(str(exc).replace("\n", " ")) from None
+    ev = coef_mod.evidence(o.c, order2.NAMES)
+    info = {"file": _shown_path(o.c.source), "drag": o.c.drag, "digits": ev["digits"],
+            "digits_evidence": {k: ev[k] for k in ("two_precisions", "proven",
+                                                   "working_precisions")}}
+    return o, info, ev
+
+
+def _thresholds_order2(args):
+    from . import order2
+    o, info, ev = _order2(args)
+    body = order2.thresholds_document(o, float(args.G))
+    doc = {"command": "thresholds", "scenario": args.scenario, "order": 2,
+           "inputs": {"G": args.G.echo()}, "coefficients": info,
+           "meaning": {k: order2.MEANING[k] for k in ("order", "over_G2", "over_G4", "value")},
+           "digits_basis": "interval arithmetic (mpmath iv) from " + ev["text"], **body}
+    lines = [f"G = {args.G.text}   (order 2; {_coef_line(info)})"]
+    for k, x in body["thresholds"].items():
+        lines.append(f"{k:<8} = {x['value']}   [{x['digits']} digits]   = {x['over_G2']} G^2 "
+                     f"+ ({x['over_G4']}) G^4")
+    return _emit(args, doc, lines)
+
+
+def _states_order2(args):
+    from . import order2
+    o, info, _ = _order2(args)
+    _check_scale(o.c, args.dF, args.G)
+    body = order2.states_document(o, float(args.dF), float(args.G))
+    doc = {"command": "states", "scenario": args.scenario, "order": 2,
+           "inputs": {"dF": args.dF.echo(), "G": args.G.echo()}, "coefficients": info,
+           "meaning": {k: order2.MEANING[k] for k in ("order", "tip", "ellipse")}, **body}
+    lines = [f"dF = {args.dF.text}, G = {args.G.text}   (order 2; {_coef_line(info)})"]
+    for s in body["states"]:
+        lines.append(f"\n{s['name']}: {s['kind']} [{s['digits']} digits]")
+        lines.append(f"  A = {s['A']}, nu = {s['nu']}")
+        if s.get("ellipse"):
+            lines.append(f"  tip ellipse semi-axes {s['ellipse']['semi_axes']}")
+        if s.get("tip"):
+            lines.append(f"  tip orbit: radius_mean {s['tip']['radius_mean']}, max |x_tip| "
+                         f"{s['tip']['max_abs_x']}, offset {s['tip']['offset']}")
+    for name in body["unresolved"]:
+        lines.append(f"\n{name}: not continued to order 2 (Newton failed)")
+    return _emit(args, doc, lines)
 
 
 def _coefficients(args):
@@ -212,6 +278,8 @@ def _mp_input(x):
 def cmd_thresholds(args):
     from . import closed_forms as cf
     _check_out(args.out)
+    if args.order == 2:
+        return _thresholds_order2(args)
     c, info, ev = _coefficients(args)
     c.require_shear()
     v = cf.verified_thresholds(c)
@@ -304,6 +372,8 @@ def cmd_states(args):
     from . import catalogue, model
     _check_out(args.out)
     if not model.equivariant(args.scenario):
+        if args.order != 1:
+            raise UsageError(f"--order {args.order} is derived for steady-shear only")
         return _forcing_states(args)
     for name in ("Go", "detuning", "run"):
         if getattr(args, name) is not None:
@@ -311,6 +381,8 @@ def cmd_states(args):
                              f"{args.scenario}")
     if args.G is None:
         args.G = _real("G", 0.0)("1")
+    if args.order == 2:
+        return _states_order2(args)
     c, info, _ = _coefficients(args)
     _check_scale(c, args.dF, args.G)
     dF, G = float(args.dF), float(args.G)
