@@ -47,6 +47,9 @@ def _orders(parser):
                         help="first resolution of the orbits")
     parser.add_argument("--n-t", type=integer("n_t", 8, 128), default=16, dest="n_t",
                         help="first number of time samples of the orbits")
+    parser.add_argument("--reuse", default=None, metavar="FILE",
+                        help="take the full model's ladders from a recorded order_errors.json "
+                             "(the full model is not rerun; every order's predictions are)")
 
     def handler(args):
         from .cli import _progress
@@ -54,9 +57,18 @@ def _orders(parser):
             raise UsageError(f"--n-t must be even, got {args.n_t}")
         out_dir = (Path(args.out_dir) if args.out_dir is not None else
                    clikit.check_out_dir(str(orders.ROOT / "figures")))
-        doc = orders.measure(args.dF, args.G_elliptical, args.G, args.lambda_elliptical,
-                             N=args.N, n_t=args.n_t,
-                             progress=_progress)
+        if args.reuse is not None:
+            try:
+                recorded = json.loads(Path(args.reuse).read_text())
+                recorded["full_model"], recorded["settings"]
+            except (OSError, ValueError, KeyError, TypeError) as exc:
+                raise UsageError(f"--reuse {args.reuse}: not a recorded order_errors.json "
+                                 f"({exc})") from None
+            doc = orders.remeasure(recorded)
+        else:
+            doc = orders.measure(args.dF, args.G_elliptical, args.G, args.lambda_elliptical,
+                                 N=args.N, n_t=args.n_t,
+                                 progress=_progress)
         blob = (json.dumps(doc, indent=1, sort_keys=True) + "\n").encode()
         out_dir.mkdir(exist_ok=True)
         saved = [(clikit.write_atomic(out_dir / "order_errors.json", blob), "wrote")]

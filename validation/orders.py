@@ -92,7 +92,10 @@ class OrderUnavailable(LookupError):
 
 @lru_cache(maxsize=None)
 def _coefficients(order):
-    return predict.load(ROOT / COEFFICIENTS[order]) if order == 1 else None
+    if order == 1:
+        return predict.load(ROOT / COEFFICIENTS[order])
+    from dynamics import order2
+    return order2.load(ROOT / COEFFICIENTS[order])
 
 
 def order_available(order) -> str | None:
@@ -106,9 +109,7 @@ def order_available(order) -> str | None:
         return (f"order {order}: {path.as_posix()} is missing (the order-{order} coefficients "
                 f"the derivation writes: python -m derivation derive --order {order}, python -m "
                 f"numerics coefficients --order {order})")
-    return (f"order {order}: {path.as_posix()} exists but its predictions are not wired here "
-            f"(the order-{order} states and Hopf curves of dynamics, states_at / closed forms "
-            f"with order={order}, are missing)")
+    return None
 
 
 _STATES: dict = {}
@@ -133,7 +134,10 @@ def prediction(order: int, observable: str, dF: float, G: float, c=None) -> floa
     (``validation.predict.ellipse``: radius sqrt(2)|A| of a circle, 2|A_x| for beating); nu of
     the state; the Hopf curves dF = (Re xi / Re gamma) G^2 (eq. (thresholds),
     ``dynamics.closed_forms``; dF is not used).  ``c``: order-1 coefficients (default
-    generated/coefficients.json).  Order 2: :class:`OrderUnavailable` naming what is missing.
+    generated/coefficients.json).  Order 2 (:func:`_prediction2`, ``dynamics.order2``): the
+    corrected equation's states and tip orbit, the Hopf curves to O(G^4); ``c`` then an
+    ``dynamics.order2.Order2`` (default generated/coefficients_order2.json).  An order whose
+    coefficients are missing: :class:`OrderUnavailable` naming what is missing.
 
     >>> round(prediction(1, "hopf_par", 0.0, 2.0) / prediction(1, "hopf_par", 0.0, 1.0), 12)
     4.0
@@ -141,6 +145,8 @@ def prediction(order: int, observable: str, dF: float, G: float, c=None) -> floa
     why = order_available(order)
     if why is not None:
         raise OrderUnavailable(why)
+    if order == 2:
+        return _prediction2(observable, dF, G, _coefficients(2) if c is None else c)
     c = _coefficients(1) if c is None else c
     if observable in HOPF:
         from dynamics import closed_forms as cf
@@ -157,6 +163,52 @@ def prediction(order: int, observable: str, dF: float, G: float, c=None) -> floa
         raise ValueError(f"the amplitude equation has no {AE_STATE[kind]} at dF = {dF:g}, "
                          f"G = {G:g}")
     return float(s.nu) if key == "nu" else float(predict.ellipse(s.A)[key])
+
+
+def _ae_state2(o, kind, dF, G, sense=1):
+    from dynamics import order2
+    from .orbits import AE_STATE
+    key = ("order2", id(o), kind, dF, G)
+    if key not in _STATES or _STATES[key][0] is not o:
+        want, found = AE_STATE[kind], None
+        for s in order2.states_at(o, dF, G):
+            if want in ("circular whirling", "elliptical whirling"):
+                if want in s.name and s.name.startswith("clockwise" if sense >= 0 else "counter"):
+                    found = s
+                    break
+            elif s.name == want or (want == "beating" and s.name.endswith("beating")):
+                found = s
+                break
+        _STATES[key] = (o, found)
+    return _STATES[key][1]
+
+
+def _prediction2(observable, dF, G, o):
+    """Order 2 (``dynamics.order2``): the Hopf curves dF = a G^2 + b G^4; the states of the
+    corrected equation, their tip orbit to O(eps^3/2) (radius_mean of circular whirling, max
+    |x_tip| of beating: fundamental plus harmonics 0, 2, 3) or their first-harmonic ellipse
+    (the elliptical semi-axes, exactly those of A by the order-2 normalisation); nu."""
+    from dynamics import order2
+    if observable in HOPF:
+        a, b = order2.hopf_series(o, "par" if HOPF[observable][0] == "in" else "perp")
+        g2 = float(G) ** 2
+        return float(a * g2 + b * g2 * g2)
+    if observable not in OBSERVABLES:
+        raise KeyError(f"unknown observable {observable!r}")
+    from .orbits import AE_STATE
+    ladder, fm_key, key, _ = OBSERVABLES[observable]
+    kind = LADDERS[ladder]
+    s = _ae_state2(o, kind, float(dF), float(G))
+    if s is None:
+        raise ValueError(f"the corrected equation has no {AE_STATE[kind]} at dF = {dF:g}, "
+                         f"G = {G:g}")
+    if key == "nu":
+        return float(s.nu)
+    if fm_key == "radius_mean":
+        return order2.tip_orbit(o, s.A, float(dF), float(G))["radius_mean"]
+    if fm_key == "max_abs_x":
+        return float(order2._max_abs_x(o, s.A, float(dF), float(G)))
+    return float(predict.ellipse(s.A)[key])
 
 
 # ------------------------------------------------------------------------------ numbers
@@ -400,6 +452,29 @@ def measure(dFs=DF_LADDER, G=G_ELLIPTICAL, Gs=G_LADDER, lam=LAMBDA, N=24, n_t=16
     t3 = time.perf_counter()
     doc["timings_s"] = {"orbits": round(t1 - t0, 1), "hopf": round(t2 - t1, 1),
                         "predictions": round(t3 - t2, 1)}
+    return doc
+
+
+def remeasure(recorded: dict) -> dict:
+    """:func:`measure`'s document from a recorded one's full-model ladders (its ``full_model``
+    and ``settings`` kept, the full model not rerun), every order's series recomputed from the
+    coefficients present now."""
+    t0 = time.perf_counter()
+    doc = {k: recorded[k] for k in ("schema", "settings", "full_model")}
+    doc.update(meaning=dict(MEANING), expected={str(k): v for k, v in EXPECTED.items()},
+               orders={})
+    orbits, hopf = recorded["full_model"]["orbits"], recorded["full_model"]["hopf"]
+    for order in ORDERS:
+        why = order_available(order)
+        if why is not None:
+            doc["orders"][str(order)] = {"available": False, "why": why}
+            continue
+        doc["orders"][str(order)] = {"available": True,
+                                     "coefficients": COEFFICIENTS[order].as_posix(),
+                                     "series": series(order, orbits, hopf)}
+    doc["timings_s"] = dict(recorded.get("timings_s") or {},
+                            predictions=round(time.perf_counter() - t0, 1))
+    doc["full_model_reused"] = True
     return doc
 
 

@@ -40,11 +40,15 @@ def test_order_2_is_refused_in_one_line_naming_what_is_missing(tmp_path, monkeyp
     msg = str(exc.value)
     assert "\n" not in msg and msg.startswith("order 2:")
     assert "generated/coefficients_order2.json is missing" in msg
-    # the file alone does not make order 2 predict: what is still missing is named
+    # a file that is not a coefficients file is refused, not read as zeros
     (tmp_path / "generated").mkdir()
     (tmp_path / "generated" / "coefficients_order2.json").write_text("{}")
-    with pytest.raises(orders.OrderUnavailable, match="exists but its predictions"):
-        orders.prediction(2, "hopf_par", 0.0, 1.0)
+    orders._coefficients.cache_clear()
+    try:
+        with pytest.raises(ValueError, match="not a coefficients file"):
+            orders.prediction(2, "hopf_par", 0.0, 1.0)
+    finally:
+        orders._coefficients.cache_clear()
     with pytest.raises(orders.OrderUnavailable, match="only orders 1, 2"):
         orders.prediction(3, "hopf_par", 0.0, 1.0)
 
@@ -72,8 +76,25 @@ def _synthetic(dFs, G, Gs, lam=orders.LAMBDA):
     return out, hopf
 
 
+def test_order_2_with_zero_corrections_predicts_order_1():
+    from dynamics import order2
+    o = order2.with_zero_corrections(orders._coefficients(1))
+    for name, (ladder, _, _, _) in orders.OBSERVABLES.items():
+        dF = 0.1
+        G = {"whirling": 0.0, "beating": 0.0, "elliptical": 1.5,
+             "elliptical_lambda": (dF / orders.LAMBDA) ** 0.5}[ladder]
+        assert orders.prediction(2, name, dF, G, o) == pytest.approx(
+            orders.prediction(1, name, dF, G), rel=1e-11), name
+    for name in orders.HOPF:
+        assert orders.prediction(2, name, 0.0, 3.0, o) == pytest.approx(
+            orders.prediction(1, name, 0.0, 3.0), rel=1e-14)
+
+
 def test_data_file_structure_and_its_slopes_from_its_own_rows(monkeypatch):
     dFs, G, Gs = (0.05, 0.1, 0.2), 1.5, (1.0, 2.0, 4.0)
+    # order 2 absent here (its file named elsewhere): what the document records for it
+    monkeypatch.setattr(orders, "COEFFICIENTS", {**orders.COEFFICIENTS,
+                                                 2: Path("generated") / "absent_order2.json"})
     fm, hopf = _synthetic(dFs, G, Gs)
     monkeypatch.setattr(orders, "full_model_orbits", lambda *a, **k: fm)
     monkeypatch.setattr(orders, "full_model_hopf", lambda *a, **k: hopf)
@@ -116,7 +137,8 @@ def test_the_written_data_file_is_consistent_with_its_rows():
     doc = json.loads((ROOT / "figures" / "order_errors.json").read_text())
     assert doc["schema"] == 1 and doc["orders"]["1"]["available"]
     checks = orders.check_slopes(doc)
-    assert len(checks) == len(orders.OBSERVABLES) + len(orders.HOPF)
+    available = sum(bool(od.get("available")) for od in doc["orders"].values())
+    assert len(checks) == available * (len(orders.OBSERVABLES) + len(orders.HOPF))
     for _, name, claimed, recomputed in checks:
         assert claimed == pytest.approx(recomputed, abs=5e-4), name
     assert doc["settings"]["dF"] == sorted(doc["settings"]["dF"])
