@@ -179,8 +179,12 @@ def _thresholds_order2(args):
     from . import order2
     o, info, ev = _order2(args)
     body = order2.thresholds_document(o, float(args.G))
+    from problem.problems import get as _get_problem
+
+    from .catalogue import actuation_info
     doc = {"command": "thresholds", "scenario": args.scenario, "order": 2,
-           "inputs": {"G": args.G.echo()}, "coefficients": info,
+           "inputs": {"G": args.G.echo()},
+           "actuation": actuation_info(_get_problem(args.scenario)), "coefficients": info,
            "meaning": {k: order2.MEANING[k] for k in ("order", "over_G2", "over_G4", "value")},
            "digits_basis": "interval arithmetic (mpmath iv) from " + ev["text"], **body}
     lines = [f"G = {args.G.text}   (order 2; {_coef_line(info)})"]
@@ -195,9 +199,17 @@ def _states_order2(args):
     o, info, _ = _order2(args)
     _check_scale(o.c, args.dF, args.G)
     body = order2.states_document(o, float(args.dF), float(args.G))
+    from problem.problems import get as _get_problem
+
+    from .catalogue import actuation_info
     doc = {"command": "states", "scenario": args.scenario, "order": 2,
-           "inputs": {"dF": args.dF.echo(), "G": args.G.echo()}, "coefficients": info,
-           "meaning": {k: order2.MEANING[k] for k in ("order", "tip", "ellipse")}, **body}
+           "inputs": {"dF": args.dF.echo(), "G": args.G.echo()},
+           "actuation": actuation_info(_get_problem(args.scenario)), "coefficients": info,
+           "conventions": CONVENTIONS,
+           "digits_basis": "double-precision Newton solution of the corrected equation's steady "
+                           "residual (the order-2 kernel); digits: " + order2.DIGITS_BASIS,
+           "meaning": {k: order2.MEANING[k] for k in ("order", "tip", "ellipse", "switches")},
+           **body}
     lines = [f"dF = {args.dF.text}, G = {args.G.text}   (order 2; {_coef_line(info)})"]
     for s in body["states"]:
         lines.append(f"\n{s['name']}: {s['kind']} [{s['digits']} digits]")

@@ -575,7 +575,15 @@ MEANING = {
            "distance from the mean position, max_abs_x: max |x_tip| over the period, offset: the "
            "O(eps^3/2) shift of the orbit's centre (x, y), harmonic_2/3: the largest |T_n|",
     "ellipse": "the first harmonic's ellipse (semi-axes of A e^(i phi) + c.c.)",
+    "switches": "G_par, G_perp, G_W: the shear rate at which this dF is the threshold dF_par, "
+                "dF_perp, dF_W (the O(G^4) series inverted; interval arithmetic)",
 }
+
+
+#: what a state's digit count rests on (each state's "digits_limited_by")
+DIGITS_BASIS = ("the state's sensitivity to the coefficients (re-solved with every coefficient "
+                "perturbed by 1e-9 relative) times their error max(double eps, 10^-d), times "
+                "100, at most 12 (double precision)")
 
 
 def _shown(x, digits):
@@ -605,6 +613,28 @@ def thresholds_document(o: Order2, G) -> dict:
                    "derivative ratio: its enclosure of q there contains 0"}}
 
 
+def switches(o: Order2, dF) -> dict:
+    """{"G_par", "G_perp", "G_W"}: the shear rate at which ``dF`` > 0 is the threshold, from
+    the O(G^4) series dF = a G^2 + b G^4: G^2 = 2 dF / (a + sqrt(a^2 + 4 b dF)) (the root that
+    continues order 1's dF / a), in interval arithmetic from :func:`verified_thresholds`; each
+    {"value": decimal string of its verified digits, "digits"} (no value where the series has
+    no such root)."""
+    v = verified_thresholds(o)
+    ctx = cf.interval_context(40)
+    out = {}
+    for name, key in (("G_par", "dF_par"), ("G_perp", "dF_perp"), ("G_W", "dF_W")):
+        a, b = (ctx.mpf([x.value - x.radius, x.value + x.radius]) for x in v[key])
+        d = ctx.mpf(repr(float(dF)))
+        disc = a * a + 4 * b * d
+        if not disc.a > 0 or not a.a > 0:
+            out[name] = {"value": None, "digits": 0}
+            continue
+        g = ctx.sqrt(2 * d / (a + ctx.sqrt(disc)))
+        x = cf._verified(g)
+        out[name] = {"value": _shown(x.value, min(x.digits, 15)), "digits": min(x.digits, 15)}
+    return out
+
+
 def _digits(o, s, rel=1e-9, seed=0):
     """Significant digits of a state (A, nu): its sensitivity to the coefficients (re-solved
     with every coefficient multiplied by 1 + rel z, |z| <= 1) times their error max(double eps,
@@ -628,10 +658,22 @@ def _digits(o, s, rel=1e-9, seed=0):
     return int(min(12, max(0, math.floor(-math.log10(err)))))
 
 
+def _marginal(s) -> bool:
+    """A growth rate other than the symmetry modes (the Goldstone mode; at G = 0 also the
+    rotation about e_z of a state that is not a circle) is zero to rounding: the state sits on a
+    threshold."""
+    st = s.stability
+    neutral = int(np.sum(np.abs(st.rates.real) <= st.tol))
+    circle = np.any(s.A) and abs(complex(s.A[0] ** 2 + s.A[1] ** 2)) <= 1e-9 * float(
+        np.sum(np.abs(s.A) ** 2))
+    symmetric = 1 if s.G == 0 and np.any(s.A) and not circle else 0
+    return bool(neutral > symmetric)
+
+
 def state_document(o: Order2, s) -> dict:
     """One state's record: the layout of order 1's (name, A, nu, growth_rates, goldstone,
     stable, kind, digits, ellipse) plus "tip" (:func:`tip_orbit`, to the state's digits)."""
-    from .records import _abs_fmt, _ellipse_doc, _fmt
+    from .records import _abs_fmt, _ellipse_doc, _fmt, _pinned
     d = _digits(o, s)
     st = s.stability
     scale = max(np.max(np.abs(st.eigenvalues)), abs(s.nu), 1e-300)
@@ -640,10 +682,7 @@ def state_document(o: Order2, s) -> dict:
     def rate(x):
         return float(_abs_fmt(x, q))
     amax = float(np.max(np.abs(s.A)))
-    A = s.A
-    if A[0] != 0 or A[1] != 0:
-        k = int(np.argmax(np.abs(A)))
-        A = A * (abs(A[k]) / A[k])
+    A, pin = _pinned(s.A)
 
     def amp(x):
         return 0.0 if abs(x) <= 1e-12 * amax else float(_fmt(x, d))
@@ -651,7 +690,9 @@ def state_document(o: Order2, s) -> dict:
            "growth_rates": [[rate(z.real), rate(z.imag)] for z in st.eigenvalues],
            "goldstone": None if st.goldstone is None else [rate(st.goldstone.real),
                                                            rate(st.goldstone.imag)],
-           "stable": st.stable, "kind": st.kind, "digits": d, "ellipse": _ellipse_doc(A, d)}
+           "stable": st.stable, "kind": st.kind, "digits": d, "rate_precision": q,
+           "phase_pin": pin, "ellipse": _ellipse_doc(A, d), "marginal": _marginal(s),
+           "digits_limited_by": DIGITS_BASIS}
     if np.any(s.A):
         t = tip_orbit(o, A, s.dF, s.G)
         t["max_abs_x"] = _max_abs_x(o, A, s.dF, s.G)
@@ -664,4 +705,7 @@ def state_document(o: Order2, s) -> dict:
 def states_document(o: Order2, dF, G) -> dict:
     """{"states": [...], "unresolved": [...]} of the corrected equation at (dF, G)."""
     found = states_at(o, dF, G)
-    return {"states": [state_document(o, s) for s in found], "unresolved": list(found.unresolved)}
+    doc = {"states": [state_document(o, s) for s in found], "unresolved": list(found.unresolved)}
+    if dF > 0:
+        doc["switches"] = switches(o, dF)
+    return doc

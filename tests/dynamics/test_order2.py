@@ -47,6 +47,10 @@ def test_zero_corrections_reproduce_order_1(c1):
             assert abs(s.nu - r.nu) <= 1e-12 * max(abs(r.nu), 1)
             assert np.max(np.abs(np.abs(s.A) - np.abs(r.A))) <= 1e-12 * max(np.max(np.abs(r.A)), 1e-300)
             assert s.stability.kind == r.stability.kind
+    sw = o2.switches(o, 0.2)
+    for name, f in (("G_par", cf.dF_par), ("G_perp", cf.dF_perp), ("G_W", cf.dF_W)):
+        assert float(sw[name]["value"]) == pytest.approx((0.2 / f(c1)) ** 0.5, rel=1e-11)
+        assert sw[name]["digits"] >= 12
     free = o2.free_states(o, 0.2)
     assert np.allclose(free["circular whirling"], cf.free_whirling(c1, 0.2), rtol=1e-13)
     assert np.allclose(free["beating"], cf.free_beating(c1, 0.2), rtol=1e-13)
@@ -133,7 +137,8 @@ def test_cli_order_2_json(c1, tmp_path, capsys):
     assert cli.main(["--coefficients", path, "states", "--dF", "0.2", "--G", "0", "--order", "2",
                      "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["order"] == 2 and "tip" in doc["meaning"]
+    assert doc["order"] == 2 and "tip" in doc["meaning"] and set(doc["switches"]) == {
+        "G_par", "G_perp", "G_W"}
     whirl = next(s for s in doc["states"] if s["name"] == "clockwise circular whirling")
     b, nu = o2.free_states(o, 0.2)["circular whirling"]
     assert whirl["nu"] == pytest.approx(nu, rel=1e-9) and whirl["stable"] in (True, False)
