@@ -158,3 +158,16 @@ def test_bad_ladder_is_refused_in_one_line():
     assert r.returncode == 2 and r.stdout == ""
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("validation: error:")
+
+
+def test_hopf_curve_error_of_order_2_falls_like_G_fourth():
+    # the order-2 G^4 term against the full model's eigenvalue continuation: the error left is
+    # O(G^4) relative to F - Fc (order 1's O(G^2)); G large enough that the full model at N = 24
+    # resolves it (its estimate, 2e-8 relative, stays below 1% of the error measured)
+    hopf = orders.full_model_hopf((4.0, 8.0), N=24, N_check=20)
+    s1, s2 = orders.series(1, [], hopf), orders.series(2, [], hopf)
+    for name in orders.HOPF:
+        assert all(r["used"] for r in s2[name]["rows"])
+        assert s2[name]["slope"]["p"] == pytest.approx(4.0, abs=0.1)
+        assert all(r2["relative_error"] < 0.05 * r1["relative_error"]
+                   for r1, r2 in zip(s1[name]["rows"], s2[name]["rows"]))
