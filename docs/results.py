@@ -36,6 +36,9 @@ OSCILLATORY = ROOT / "generated" / "coefficients_oscillatory_shear.json"
 DISTRIBUTED = ROOT / "generated" / "coefficients_distributed_load.json"
 #: tip force against distributed load (python -m dynamics figures: dynamics.actuation_figures)
 ACTUATIONS = ROOT / "figures" / "actuation_comparison.json"
+#: the next order (python -m derivation derive --order 2; python -m validation orders)
+ORDER2 = ROOT / "generated" / "coefficients_order2.json"
+ORDER_ERRORS = ROOT / "figures" / "order_errors.json"
 #: the full model's resolution for the distributed load (its default) and its check
 DISTRIBUTED_N, DISTRIBUTED_N_CHECK = 40, 30
 VALIDITY = ROOT / "figures" / "fullmodel_validity.json"
@@ -519,6 +522,72 @@ def _actuations():
     return lines
 
 
+_OBSERVABLES = (("whirling_radius", "circular whirling, tip-orbit radius (G = 0)"),
+                ("whirling_nu", "circular whirling, nu = Omega - omega (G = 0)"),
+                ("beating_max_abs_x", "planar beating, max abs(x_tip) (G = 0)"),
+                ("beating_nu", "planar beating, nu (G = 0)"),
+                ("elliptical_lambda_semi_major", "elliptical whirling, semi-major axis (dF/G^2 fixed)"),
+                ("elliptical_lambda_semi_minor", "elliptical whirling, semi-minor axis (dF/G^2 fixed)"),
+                ("elliptical_lambda_nu", "elliptical whirling, nu (dF/G^2 fixed)"),
+                ("hopf_par", "Hopf curve F_par(G) - Fc (against G)"),
+                ("hopf_perp", "Hopf curve F_perp(G) - Fc (against G)"))
+
+
+def _next_order():
+    """The corrected amplitude equation: its new coefficients (generated/coefficients_order2.json)
+    and the full model's verdict on both orders (figures/order_errors.json)."""
+    from problem.problems import ORDER2_COEFFICIENTS
+    doc = _read(ORDER2)
+    err = _read(ORDER_ERRORS)
+    v = doc["values"]
+    n = 10
+    lines = ["## The next order: the amplitude equation to O(eps^5/2)", "",
+             "`python -m derivation derive --order 2` continues the expansion with the same code "
+             "(derivation/next_order.py, one loop over orders): the O(eps^3/2) solution at every "
+             "fast harmonic, one boundary-value problem per component and monomial "
+             f"({len(_read(ROOT / 'generated' / 'integrands_order2.json')['fields'])} fields), "
+             "normalised so that the tip's fundamental harmonic is exactly A e^(i omega t) + c.c.; "
+             "the O(eps^2) solution by quadrature; the O(eps^5/2) condition. It has exactly the "
+             "monomials the symmetries allow, and the relations isotropy requires among them, "
+             "not shown symbolically, vanish numerically (largest "
+             f"{max(float(c['abs_relative_to_largest_coefficient']) for c in doc['checks'].values()):.0e} "
+             "relative). The new coefficients (their meaning: `problem/problems.py`, "
+             f"ORDER2_COEFFICIENTS), rounded to {n} digits of the "
+             f"{min(v[k]['digits'] for k in ORDER2_COEFFICIENTS)} verified in "
+             "`generated/coefficients_order2.json`:", "",
+             "| coefficient | value | coefficient | value |", "|---|---|---|---|"]
+    names = list(ORDER2_COEFFICIENTS)
+    half = (len(names) + 1) // 2
+    for a, b in zip(names[:half], names[half:] + [None]):
+        right = f"{b} | {_normwise_round(v[b], n)}" if b else " | "
+        lines.append(f"| {a} | {_normwise_round(v[a], n)} | {right} |")
+    lines += ["", "Against the full model (`python -m validation orders`, `figures/order_errors.json`,"
+              " drawn as `fig_order_errors`): the relative error of each observable, fitted as C "
+              "dF^p (the Hopf curves: C G^p, relative to F - Fc) over the ladder; the full model's "
+              "own error is below 1e-9 relative at every point.", "",
+              "| observable | range | order 1: p | order 1: C | order 2: p | order 2: C |",
+              "|---|---|---|---|---|---|"]
+    for key, label in _OBSERVABLES:
+        s1 = err["orders"]["1"]["series"][key]["slope"]
+        s2 = err["orders"]["2"]["series"][key]["slope"]
+        lo, hi = s1["range"]
+        lines.append(f"| {label} | {lo:g} to {hi:g} | {s1['p']:.2f} | {_sig(s1['C'])} | "
+                     f"{s2['p']:.2f} | {_sig(s2['C'])} |")
+    p1 = [err["orders"]["1"]["series"][k]["slope"]["p"] for k, _ in _OBSERVABLES]
+    p2 = [err["orders"]["2"]["series"][k]["slope"]["p"] for k, _ in _OBSERVABLES]
+    hopf = [k.startswith("hopf") for k, _ in _OBSERVABLES]
+    lo2 = min(p / (4 if h else 2) for p, h in zip(p2, hopf))
+    lo1 = min(p / (2 if h else 1) for p, h in zip(p1, hopf))
+    lines += ["", f"Every order-1 slope is at least {lo1:.2f} times the order it should show and "
+              f"every order-2 slope at least {lo2:.2f} times its own (2 in dF, 4 in G): "
+              + ("the errors fall from O(dF) to O(dF^2) and, for the Hopf curves, from O(G^2) "
+                 "to O(G^4)." if min(lo1, lo2) >= 0.9 else
+                 "some slope falls short of its order by more than 10% (see the data file)."),
+              "",
+              "![errors of both orders against the full model](../figures/fig_order_errors.png)"]
+    return lines
+
+
 def _not_regenerated():
     return ["## Full-model runs in time", "",
             "Not regenerated by this command (each table needs full-model runs in time, minutes "
@@ -561,7 +630,7 @@ def build() -> str:
               "differs from what the command writes. Every number says its digits and their "
               "evidence."],
              VERIFIED.strip().splitlines(), _reproduced(), _drag_table(), _oscillatory(),
-             _fullmodel_coefficients(), _actuations(),
+             _fullmodel_coefficients(), _actuations(), _next_order(),
              _validity(), _switch_values(), _not_regenerated(), _performance()]
     return "\n\n".join("\n".join(p) for p in parts) + "\n"
 
