@@ -126,7 +126,7 @@ def test_figures_command_says_wrote_then_unchanged(tmp_path, monkeypatch, capsys
     import matplotlib.pyplot as plt
 
     from artifacts.figures import save
-    from dynamics import figures, response_figures
+    from dynamics import actuation_figures, figures, response_figures
 
     def forced_stub(c, out, *a, **k):
         fig, ax = plt.subplots()
@@ -135,10 +135,18 @@ def test_figures_command_says_wrote_then_unchanged(tmp_path, monkeypatch, capsys
             return [p for p, _ in save(fig, out, "stub")]
         finally:
             plt.close(fig)
+    def actuation_stub(c, out, *a, **k):
+        fig, ax = plt.subplots()
+        ax.plot([0, 1], [1, 0])
+        try:
+            return save(fig, out, "stub_actuation")
+        finally:
+            plt.close(fig)
     monkeypatch.setattr(figures, "BUILDERS", {"fig6b": figures.BUILDERS["fig6b"]})
     monkeypatch.setattr(response_figures, "make_all", forced_stub)
+    monkeypatch.setattr(actuation_figures, "make_all", actuation_stub)
     out = tmp_path / "figs"
     for status in ("wrote", "unchanged"):
         assert cli.main(["figures", "--out-dir", str(out)]) == 0
         lines = [ln for ln in capsys.readouterr().out.splitlines() if ln.endswith((".png", ".pdf"))]
-        assert len(lines) == 4 and all(ln.startswith(f"dynamics: {status} ") for ln in lines), lines
+        assert len(lines) == 6 and all(ln.startswith(f"dynamics: {status} ") for ln in lines), lines
