@@ -16,6 +16,8 @@ predictions, with the amplitude equation's thresholds); this module reads it
     that state, ringed: resolved, not settled by its run.
 :func:`validity_fig` draws it; :func:`validity_figure` saves it through
 ``artifacts.figures.save`` (a file is rewritten only when what it shows changes).
+:func:`orders_fig` draws the same points order by order (``figures/fullmodel_validity_order2.json``,
+``validation.validity_orders``): each order's error against the 1% and 10% levels.
 """
 from __future__ import annotations
 
@@ -251,3 +253,115 @@ def validity_figure_files(entries, name: str = FIGURE_NAME, thresholds=None) -> 
             files[f"{name}.{ext}"] = buf.getvalue()
     plt.close(fig)
     return files
+
+
+#: the order-by-order map (``python -m validation validity-map --order 2``)
+ORDERS_FIGURE_NAME = "fig_validity_orders"
+#: colour of an error's band at the map's levels (1%, 10%)
+BAND_COLOURS = {"below 1%": "tab:green", "1% to 10%": "tab:orange", "above 10%": "tab:red",
+                "undecided": "0.6"}
+
+
+def orders_table(doc) -> list:
+    """Rows (order, error key, dF, G, error or bound, is_bound, band) of an order-by-order map
+    data file (``validation.validity_orders.orders_data``): what :func:`orders_fig` draws.  The
+    band is "below 1%", "1% to 10%", "above 10%" or "undecided" (the error's range straddles a
+    level) from the file's bands at its two levels."""
+    lo, hi = (str(x) for x in doc["levels"])
+    rows = []
+    for p in doc["points"]:
+        for order in ("order1", "order2"):
+            for key, err in p[order]["errors"].items():
+                if err is None:
+                    continue
+                b = p[order]["band"][key]
+                band = ("below 1%" if b[lo] == "within" else
+                        "undecided" if "undecided" in (b[lo], b[hi]) else
+                        "1% to 10%" if b[hi] == "within" else "above 10%")
+                bound = "below" in err
+                rows.append((order, key, p["dF"], p["G"], err["below"] if bound else err["value"],
+                             bound, band))
+    return rows
+
+
+def orders_fig(doc):
+    """The matplotlib Figure of the order-by-order map (not saved; the caller closes it): rows
+    amplitude (semi-major axis) and nu, columns order 1 and order 2; each point of the (dF, G)
+    plane coloured by its error's band (below 1%, 1% to 10%, above 10%), its error written
+    beside it ("<" an upper bound: the error is below the full model's resolution), and the 1%
+    and 10% contours (triangulated in (log dF, G)) where the errors cross them."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .figures import STYLE
+    rows = orders_table(doc)
+    levels = [float(x) for x in doc["levels"]]
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(2, 2, figsize=(11, 8), constrained_layout=True, sharex=True,
+                                 sharey=True)
+        for i, (key, what) in enumerate((("amplitude", "semi-major axis"),
+                                         ("frequency", r"shift $\nu$"))):
+            for j, order in enumerate(("order1", "order2")):
+                ax = axes[i, j]
+                use = [r for r in rows if r[0] == order and r[1] == key]
+                for band, colour in BAND_COLOURS.items():
+                    sel = [r for r in use if r[6] == band]
+                    if sel:
+                        ax.scatter([r[2] for r in sel], [r[3] for r in sel], s=110, marker="s",
+                                   color=colour, edgecolors="k", linewidths=0.3, label=band)
+                for r in use:
+                    ax.annotate(("<" if r[5] else "") + f"{r[4]:.1g}", (r[2], r[3]),
+                                textcoords="offset points", xytext=(0, 8), ha="center",
+                                fontsize=6)
+                drawn = []
+                if len(use) >= 4:
+                    x = np.array([r[2] for r in use], float)
+                    y = np.array([r[3] for r in use], float)
+                    z = np.log10(np.array([r[4] for r in use], float))
+                    for L, ls in zip(levels, ("--", "-")):
+                        if z.min() < math.log10(L) < z.max():
+                            try:
+                                # the grid is coarse in dF (ratios up to 2.5): a wider edge than the
+                                # state map's, so the contour spans neighbouring columns
+                                ax.tricontour(_triangulation(x, y, 0.6), z,
+                                              levels=[math.log10(L)],
+                                              colors="k", linestyles=ls, linewidths=1.2)
+                                drawn.append(f"{L:.0%}")
+                            except (ValueError, RuntimeError):
+                                pass        # degenerate triangulation (collinear points)
+                worst = max((r[4] for r in use), default=None)
+                title = f"order {order[-1]}: error of the {what}"
+                title += (f"\n(contours: {', '.join(drawn)})" if drawn else
+                          f"\n(no crossing: at most {worst:.1g})" if worst is not None else "")
+                ax.set_title(title)
+                ax.set_xscale("log")
+                ax.set_xlabel(r"$\Delta\mathcal{F}$")
+                ax.set_ylabel(r"$\mathcal{G}$")
+                if use:
+                    xs, ys = [r[2] for r in use], [r[3] for r in use]
+                    ax.set_xlim(min(xs) / 1.5, max(xs) * 1.5)
+                    ax.set_ylim(min(ys) - 0.6, max(ys) * 1.1 + 0.8)
+        handles = [plt.Line2D([], [], marker="s", ls="", color=c, markeredgecolor="k",
+                              label=b) for b, c in BAND_COLOURS.items()]
+        handles += [plt.Line2D([], [], ls="--", color="k", label="1%"),
+                    plt.Line2D([], [], ls="-", color="k", label="10%")]
+        axes[0, 1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+        fig.canvas.draw()
+    return fig
+
+
+def orders_figure(doc, out_dir, name: str = ORDERS_FIGURE_NAME) -> list:
+    """Save <name>.png and <name>.pdf of :func:`orders_fig` into out_dir, each only if what it
+    shows changed (``artifacts.figures.save``); returns [(path, "wrote" | "unchanged")]."""
+    import matplotlib.pyplot as plt
+
+    from artifacts.figures import save
+
+    from .figures import STYLE
+    fig = orders_fig(doc)
+    try:
+        with plt.rc_context(STYLE):
+            return save(fig, out_dir, name, **SAVEFIG)
+    finally:
+        plt.close(fig)

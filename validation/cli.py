@@ -128,6 +128,7 @@ def _convert(parser):
 
 from . import cli_orbit  # noqa: E402,F401  (registers orbit and diagram)
 from . import cli_orders  # noqa: E402,F401  (registers orders)
+from . import cli_validity  # noqa: E402,F401  (registers validity-map)
 
 
 def _progress(text):
