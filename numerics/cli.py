@@ -91,6 +91,9 @@ def _parser():
                                             "folder gets coefficients.json and its cache/")
         c.add_argument("--main-job", action="store_true",
                        help="write the tracked generated/coefficients.json (what make derive runs)")
+        c.add_argument("--order", type=int, choices=(1, 2), default=1,
+                       help="1 (default): the paper's coefficients; 2: the next order's, from "
+                            "generated/integrands_order2.json into coefficients_order2.json")
         c.add_argument("--json", action="store_true", help="print the JSON document instead of a table")
         c.add_argument("--prove", action="store_true",
                        help="prove the written digits with ball arithmetic (python-flint); "
@@ -379,6 +382,9 @@ def _check_only(args):
 def coefficients_main(args):
     if args.check_only:
         return _check_only(args)
+    if getattr(args, "order", 1) == 2:
+        from . import order2_cli
+        return order2_cli.run(args)
     req = _request(args)
     progress = Progress()
     try:

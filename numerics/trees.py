@@ -65,10 +65,11 @@ def _is_int(n):
     return isinstance(n, int) and not isinstance(n, bool)
 
 
-def validate(tree, path="tree"):
+def validate(tree, path="tree", fields=FIELDS, symbols=SYMBOLS):
     """Check ``tree`` against the format; return its set of free variables.
 
-    Raises :class:`TreeError` naming the path of the first bad node.
+    Raises :class:`TreeError` naming the path of the first bad node.  ``fields``/``symbols``:
+    the names allowed (a next-order document adds its u3 fields and order-1 coefficients).
 
     >>> sorted(validate(["mul", ["f", "varphi", 2, ["var", "s"]], ["sym", "Fc"]]))
     ['s']
@@ -101,8 +102,8 @@ def validate(tree, path="tree"):
         return frozenset()
     if op == "sym":
         need(1)
-        if args[0] not in SYMBOLS:
-            raise TreeError(f"{path}: unknown symbol {args[0]!r} (known: {', '.join(SYMBOLS)})")
+        if args[0] not in symbols:
+            raise TreeError(f"{path}: unknown symbol {args[0]!r} (known: {', '.join(symbols)})")
         return frozenset()
     if op == "var":
         need(1)
@@ -112,23 +113,23 @@ def validate(tree, path="tree"):
     if op == "f":
         need(3)
         field, k, arg = args
-        if field not in FIELDS:
-            raise TreeError(f"{path}: unknown field {field!r} (known: {', '.join(FIELDS)})")
+        if field not in fields:
+            raise TreeError(f"{path}: unknown field {field!r} (known: {', '.join(fields)})")
         if not _is_int(k) or k < 0:
             raise TreeError(f"{path}: derivative order must be an integer >= 0, got {k!r}")
         if not (isinstance(arg, list) and arg and arg[0] in ("var", "num")):
             raise TreeError(f"{path}: a field is evaluated at a var or a num node, got {arg!r}")
-        return validate(arg, path + "[3]")
+        return validate(arg, path + "[3]", fields, symbols)
     if op in ("add", "mul"):
         if not args:
             raise TreeError(f"{path}: {op} needs at least one argument")
         free = frozenset()
         for i, a in enumerate(args):
-            free |= validate(a, f"{path}[{i + 1}]")
+            free |= validate(a, f"{path}[{i + 1}]", fields, symbols)
         return free
     if op == "pow":
         need(2)
-        free = validate(args[0], path + "[1]")
+        free = validate(args[0], path + "[1]", fields, symbols)
         if not _is_int(args[1]):
             raise TreeError(f"{path}: pow takes an integer exponent, got {args[1]!r}")
         if args[1] < 0 and free:
@@ -136,18 +137,18 @@ def validate(tree, path="tree"):
         return free
     if op == "conj":
         need(1)
-        return validate(args[0], path + "[1]")
+        return validate(args[0], path + "[1]", fields, symbols)
     # int
     need(4)
     body, v, lo, hi = args
     name = _int_var(v, path + "[2]")
-    bfree = validate(body, path + "[1]")
+    bfree = validate(body, path + "[1]", fields, symbols)
     if bfree - {name}:
         raise TreeError(f"{path}: the integrand of d{name} may depend only on {name}, "
                         f"but depends on {sorted(bfree - {name})}")
     free = frozenset()
     for i, lim in ((3, lo), (4, hi)):
-        lfree = validate(lim, f"{path}[{i}]")
+        lfree = validate(lim, f"{path}[{i}]", fields, symbols)
         if name in lfree:
             raise TreeError(f"{path}: limit of d{name} depends on {name}")
         if lfree and lim[0] != "var":
@@ -165,10 +166,36 @@ def validate_document(doc, where="integrands"):
     coefs = doc.get("coefficients")
     if not isinstance(coefs, dict) or not coefs:
         raise TreeError(f"{where}: 'coefficients' must be a non-empty object")
+    # a next-order document declares its own fields (u3_k, and their conjugates) and the
+    # order-1 coefficients it uses as symbols, and gains the new coefficients
+    known_fields, known_symbols, known_coefs = FIELDS, SYMBOLS, COEFFICIENTS
+    if "fields" in doc or "symbols" in doc:
+        extra_f, extra_s = doc.get("fields", {}), doc.get("symbols", {})
+        if not isinstance(extra_f, dict) or not isinstance(extra_s, dict):
+            raise TreeError(f"{where}: 'fields' and 'symbols' must be objects")
+        known_fields = FIELDS + tuple(n for f in extra_f for n in (f, f + "_conj"))
+        known_symbols = SYMBOLS + tuple(extra_s)
+        from problem.problems import ORDER2_COEFFICIENTS
+        known_coefs = COEFFICIENTS + ORDER2_COEFFICIENTS
+        for fname, fd in extra_f.items():
+            at = f"{where}.fields.{fname}"
+            if not isinstance(fd, dict) or not {"harmonic", "ode", "source", "conditions"} <= set(fd):
+                raise TreeError(f"{at}: a field needs harmonic, ode, source and conditions")
+            for k, t in fd["ode"]:
+                if validate(t, f"{at}.ode", FIELDS, known_symbols):
+                    raise TreeError(f"{at}.ode: coefficients must be numbers")
+            if validate(fd["source"], f"{at}.source", FIELDS, known_symbols) - {"s"}:
+                raise TreeError(f"{at}.source: may depend on s only")
+            for k, pt, t in fd["conditions"]:
+                if validate(t, f"{at}.conditions", FIELDS, known_symbols):
+                    raise TreeError(f"{at}.conditions: values must be numbers")
+        for label, t in doc.get("checks", {}).items():
+            if validate(t, f"{where}.checks.{label}", known_fields, known_symbols):
+                raise TreeError(f"{where}.checks.{label}: must be a number")
     for name, tree in coefs.items():
-        if name not in COEFFICIENTS:
-            raise TreeError(f"{where}: unknown coefficient {name!r} (known: {', '.join(COEFFICIENTS)})")
-        free = validate(tree, f"{where}.coefficients.{name}")
+        if name not in known_coefs:
+            raise TreeError(f"{where}: unknown coefficient {name!r} (known: {', '.join(known_coefs)})")
+        free = validate(tree, f"{where}.coefficients.{name}", known_fields, known_symbols)
         if free:
             raise TreeError(f"{where}.coefficients.{name}: must be a number, but depends on {sorted(free)}")
     drag = doc.get("drag", "1/2")
