@@ -49,6 +49,7 @@ derive: $(STAMP)
 	$(PY) -m numerics coefficients --digits $(DIGITS) --prove --main-job
 	$(PY) -m numerics coefficients --scenario oscillatory-shear --digits $(DIGITS) --prove --main-job
 	$(PY) -m numerics coefficients --scenario distributed-load --digits $(DIGITS) --prove --main-job
+	$(PY) -m numerics coefficients --order 2 --digits $(DIGITS) --main-job
 	$(PY) -m codegen emit --build
 	@if git diff --quiet -- generated 2>/dev/null; then \
 	  echo "make derive: reproduced the committed generated/ files byte for byte"; \

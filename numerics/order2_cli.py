@@ -37,7 +37,11 @@ def _request(args):
     if args.main_job and (args.out_dir or args.integrands is not None or str(drag) != "1/2"):
         raise UsageError("--main-job is the full set from the derived integrands at drag 1/2")
     if args.prove:
-        cli._prove_bounds(digits)
+        # the ball construction of the u3 fields (roots of p_2, p_3, the particular solutions,
+        # the boundary fit in acb) is not built: refuse rather than claim a proof
+        raise UsageError("--order 2 --prove: the ball proof of the next order's coefficients "
+                         "is not available yet (their digits are verified by two working "
+                         "precisions and the power-series route)")
     out = artifacts.GENERATED if args.main_job else (cli._side_out(args.out_dir) if args.out_dir else None)
     return {"digits": digits, "drag": drag, "doc": doc, "source": source, "sha": sha,
             "out": out, "problem": problem, "filename": problem.file_name("coefficients", "json")}
