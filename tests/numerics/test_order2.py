@@ -130,3 +130,15 @@ def test_every_new_coefficient_by_the_power_series_route(doc, builds):
             w = b.value(doc["coefficients"][n])
             assert abs(vals[n] - w) <= mp.mpf("1e-15") * abs(w), n
     assert sorted(residuals) == sorted(k for k, f in doc["fields"].items() if f["harmonic"] == 1)
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["--only", "gamma2"], "computes the full set"),
+    (["--integrands", str(GENERATED / "integrands.json")], "not an order-2 document"),
+    (["--prove"], "ball proof of the next order"),
+])
+def test_cli_refuses_what_order_2_does_not_serve(capsys, argv, message):
+    from numerics.cli import main
+    assert main(["coefficients", "--order", "2", *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("numerics: error:") and message in err[0]
