@@ -18,6 +18,9 @@ STAMP   := $(VENV)/.installed-test
 BSTAMP  := $(VENV)/.installed-bench
 DSTAMP  := $(VENV)/.installed-docs
 DIGITS  ?= 50
+# the next order's coefficients: their cost is the size of their trees, not the precision
+# (about a minute at any digits), and dynamics needs double precision: 20 verified digits
+DIGITS2 ?= 20
 
 .PHONY: derive test bench figures pdf docs clean-cache env
 
@@ -49,7 +52,7 @@ derive: $(STAMP)
 	$(PY) -m numerics coefficients --digits $(DIGITS) --prove --main-job
 	$(PY) -m numerics coefficients --scenario oscillatory-shear --digits $(DIGITS) --prove --main-job
 	$(PY) -m numerics coefficients --scenario distributed-load --digits $(DIGITS) --prove --main-job
-	$(PY) -m numerics coefficients --order 2 --digits $(DIGITS) --main-job
+	$(PY) -m numerics coefficients --order 2 --digits $(DIGITS2) --main-job
 	$(PY) -m codegen emit --build
 	@if git diff --quiet -- generated 2>/dev/null; then \
 	  echo "make derive: reproduced the committed generated/ files byte for byte"; \

@@ -67,8 +67,13 @@ def regenerated(derived):
         _run("codegen", "emit", "--scenario", problem, "--equation",
              str(out / problems.get(problem).file_name("amplitude_equation", "json")),
              "--out-dir", str(out))
-    # the next order of the paper's problem (derivation/next_order.py)
+    # the next order of the paper's problem (derivation/next_order.py), its coefficients, kernels
     _run("derivation", "derive", "--order", "2", "--out-dir", str(out), "--force")
+    two = json.loads((GENERATED / "coefficients_order2.json").read_text())
+    _run("numerics", "coefficients", "--order", "2", "--digits", str(two["inputs"]["digits"]),
+         "--integrands", str(out / "integrands_order2.json"), "--out-dir", str(out))
+    _run("codegen", "emit", "--equation", str(out / "amplitude_equation_order2.json"),
+         "--kernel", "full_order2", "--kernel", "planar_order2", "--out-dir", str(out))
     return out
 
 
