@@ -72,7 +72,7 @@ def slow_flow(problem) -> dict:
     >>> from problem.problems import get
     >>> flow = slow_flow(get("shear-free"))
     >>> flow[dW_x]
-    W_x*gamma*chi + W_x*beta*(W_x*Wc_x + W_y*Wc_y) + Wc_x*alpha*(W_x**2 + W_y**2)
+    W_x**2*Wc_x*alpha + W_x**2*Wc_x*beta + W_x*W_y*Wc_y*beta + W_x*chi*gamma + W_y**2*Wc_x*alpha
     """
     phi = amplitude._model_equation((W_x, W_y), (Wc_x, Wc_y), chi, g, problem.steady_shear)
     phi = tuple(sp.expand(x) for x in phi)
