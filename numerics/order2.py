@@ -18,7 +18,7 @@ from . import bvp_fields as B
 from . import coefficients as C
 from . import trees as T
 
-__all__ = ["ORDER1", "order1_symbols", "build", "values", "is_order2"]
+__all__ = ["ORDER1", "is_order2", "values", "compute", "quad_values"]
 
 #: the order-1 coefficients a document's symbols may name
 ORDER1 = ("alpha", "beta", "gamma", "xi_par", "xi_perp")
